@@ -1,0 +1,159 @@
+"""The `nudge` command: each command parses its arguments and calls one library function."""
+
+from __future__ import annotations
+
+import sys
+from enum import Enum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from nudge_dsl import __version__
+from nudge_dsl.checks import check_files
+from nudge_dsl.diagnostics import render_json, render_text
+from nudge_dsl.environments import find_environment
+from nudge_dsl.formatter import format_source
+from nudge_dsl.nudge_import import import_nudge
+from nudge_dsl.source import SourceFile
+
+app = typer.Typer(
+    name="nudge",
+    help="Interpretable hierarchical RL with logic meta policies over neural options.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+
+class OutputFormat(str, Enum):
+    text = "text"
+    json = "json"
+
+
+RuleFiles = Annotated[
+    list[Path],
+    typer.Argument(exists=True, dir_okay=False, readable=True, help="Rule files to read."),
+]
+FormatOption = Annotated[
+    OutputFormat, typer.Option("--format", help="`text` for people, `json` for editors and CI.")
+]
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"nudge-dsl {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def main_options(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version, is_eager=True, help="Show the version.")
+    ] = False,
+) -> None:
+    """Interpretable hierarchical RL with logic meta policies over neural options."""
+
+
+def _report(files: list[Path], warnings: bool, output: OutputFormat) -> None:
+    diagnostics = check_files([str(f) for f in files], warnings=warnings)
+    render = render_json if output is OutputFormat.json else render_text
+    typer.echo(render(diagnostics, len(files)))
+    raise typer.Exit(1 if diagnostics else 0)
+
+
+@app.command(epilog="Example: nudge check rules/meetingroom.pl")
+def check(files: RuleFiles, output: FormatOption = OutputFormat.text) -> None:
+    """Report the errors in rule files (syntax, undefined names, types, bindings).
+
+    Exit status: 0 when clean, 1 when there are errors, 2 for a usage error.
+    """
+    _report(files, warnings=False, output=output)
+
+
+@app.command(epilog="Example: nudge lint rules/meetingroom_flat.pl --format json")
+def lint(files: RuleFiles, output: FormatOption = OutputFormat.text) -> None:
+    """Report errors and warnings (singletons, duplicates, unused or underived names).
+
+    Exit status: 0 when there is nothing to report, 1 otherwise, 2 for a usage error.
+    """
+    _report(files, warnings=True, output=output)
+
+
+@app.command(epilog="Example: nudge fmt --check rules/*.pl")
+def fmt(
+    files: RuleFiles,
+    check_only: Annotated[
+        bool, typer.Option("--check", help="Exit 1 if a file is not formatted; change nothing.")
+    ] = False,
+    write: Annotated[bool, typer.Option("--write", help="Rewrite the files in place.")] = False,
+) -> None:
+    """Print rule files in the canonical layout, keeping their comments."""
+    if check_only and write:
+        raise typer.BadParameter("choose one of --check and --write")
+    status = 0
+    for path in files:
+        source = SourceFile.read(path)
+        result = format_source(source)
+        if result.text is None:
+            typer.echo(render_text(list(result.diagnostics), 1), err=True)
+            status = 1
+        elif check_only:
+            if result.text != source.text:
+                typer.echo(f"would reformat {path}")
+                status = 1
+        elif write:
+            if result.text != source.text:
+                path.write_text(result.text, encoding="utf-8")
+                typer.echo(f"reformatted {path}")
+        else:
+            sys.stdout.write(result.text)
+    if check_only and status == 0:
+        typer.echo(f"{len(files)} file{'s' if len(files) != 1 else ''} already formatted")
+    raise typer.Exit(status)
+
+
+@app.command(
+    "import-nudge",
+    epilog="Example: nudge import-nudge examples/nudge_ruleset --env meetingroom -o flat.pl",
+)
+def import_nudge_command(
+    directory: Annotated[
+        Path,
+        typer.Argument(exists=True, file_okay=False, help="A NUDGE rule-set folder."),
+    ],
+    env: Annotated[
+        str | None, typer.Option(help="The environment the rule set is for (maps action heads).")
+    ] = None,
+    valuations: Annotated[
+        str | None,
+        typer.Option(help="Module holding the valuation functions, if not the environment's."),
+    ] = None,
+    output: Annotated[
+        Path | None, typer.Option("-o", "--output", help="Write here instead of stdout.")
+    ] = None,
+) -> None:
+    """Convert a NUDGE five-file rule set (consts, preds, neural_preds, clauses, bk) to one file.
+
+    Then run `nudge lint` on the result: it reports what NUDGE silently ignored.
+    """
+    info = None
+    if env is not None:
+        info = find_environment(env).info
+        if info is None:
+            raise typer.BadParameter(f"unknown environment `{env}`", param_hint="--env")
+    result = import_nudge(directory, info, env, valuations)
+    if result.diagnostics:
+        typer.echo(render_text(list(result.diagnostics), len(result.diagnostics)), err=True)
+    if result.text is None:
+        raise typer.Exit(1)
+    if output is None:
+        sys.stdout.write(result.text)
+    else:
+        output.write_text(result.text, encoding="utf-8")
+        typer.echo(f"wrote {output}", err=True)
+    raise typer.Exit(1 if result.diagnostics else 0)
+
+
+def main() -> None:
+    app()

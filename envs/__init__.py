@@ -1,0 +1,1 @@
+"""Environments and their valuation libraries (installed as `nudge_dsl.envs`)."""

@@ -1,0 +1,491 @@
+"""The Lark front end: text → tokens → one LALR parse per clause → syntax tree.
+
+Clauses are parsed one at a time so that a bad clause yields one diagnostic and the
+parser carries on with the next; a missing full stop is repaired in place so the
+clause behind it is still checked.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import re
+from dataclasses import dataclass
+from importlib import resources
+
+from lark import Lark, Token, Tree
+from lark.exceptions import UnexpectedInput, UnexpectedToken
+
+from . import ast
+from .diagnostics import Diagnostic
+from .source import SourceFile, Span
+
+_COMMENT_TERMINALS = frozenset({"LINE_COMMENT", "BLOCK_COMMENT"})
+_LEXICAL_ERRORS = {
+    "INVALID": "E002",
+    "UNTERMINATED_STRING": "E003",
+    "UNTERMINATED_COMMENT": "E003",
+}
+_CLAUSE_STARTS = frozenset({"IMPLIES", "NAME", "FLOAT", "INT"})
+_KEYWORDS = frozenset(
+    {"ENV", "TYPE", "VALUATION", "ACTION", "OPTION", "OVER", "WITH", "NOT", "TRUE", "FALSE"}
+)
+_PUNCTUATION = {
+    "IMPLIES": ":-",
+    "WEIGHT_OF": "::",
+    "FULL_STOP": ".",
+    "COMMA": ",",
+    "LPAR": "(",
+    "RPAR": ")",
+    "LSQB": "[",
+    "RSQB": "]",
+    "EQUALS": "=",
+    "PROLOG_NOT": "\\+",
+}
+_EXPECTED_NAMES = {
+    "NAME": "a name",
+    "VARIABLE": "a variable",
+    "INT": "a number",
+    "FLOAT": "a number",
+    "DIGIT_NAME": "a constant",
+    "STRING": "a string",
+    "$END": "end of file",
+    **{terminal: f"`{text}`" for terminal, text in _PUNCTUATION.items()},
+}
+_STRING_ESCAPES = {'"': '"', "\\": "\\", "n": "\n", "t": "\t"}
+
+
+@dataclass(frozen=True)
+class ParseResult:
+    program: ast.Program
+    diagnostics: tuple[Diagnostic, ...]
+    unparsed_names: frozenset[str] = frozenset()
+    """Names in clauses that failed to parse: checks do not call them undefined or unused."""
+
+    @property
+    def ok(self) -> bool:
+        return not self.diagnostics
+
+
+@functools.cache
+def _lark() -> Lark:
+    grammar = resources.files("nudge_dsl").joinpath("grammar.lark").read_text("utf-8")
+    return Lark(grammar, parser="lalr", lexer="basic", start=["clause", "token_stream"])
+
+
+def parse(source: SourceFile) -> ParseResult:
+    """Parse a whole file, collecting every syntax diagnostic instead of stopping at one."""
+    tokens = list(_lark().lex(source.text, dont_ignore=True))
+    comments = tuple(
+        ast.Comment(tok.value.rstrip(), _token_span(tok))
+        for tok in tokens
+        if tok.type in _COMMENT_TERMINALS
+    )
+    significant = [
+        tok for tok in tokens if tok.type not in _COMMENT_TERMINALS and tok.type != "WHITESPACE"
+    ]
+    clause_parser = _ClauseParser(source, significant)
+    clauses, diagnostics = clause_parser.run()
+    return ParseResult(
+        ast.Program(tuple(clauses), comments),
+        tuple(diagnostics),
+        frozenset(clause_parser.unparsed_names),
+    )
+
+
+def parse_text(text: str, name: str = "<string>") -> ParseResult:
+    return parse(SourceFile(name, text))
+
+
+class _ClauseParser:
+    """Feeds tokens clause by clause, recovering after each syntax error."""
+
+    def __init__(self, source: SourceFile, tokens: list[Token]) -> None:
+        self.source = source
+        self.tokens = tokens
+        self.clauses: list[ast.Clause] = []
+        self.diagnostics: list[Diagnostic] = []
+        self.unparsed_names: set[str] = set()
+
+    def run(self) -> tuple[list[ast.Clause], list[Diagnostic]]:
+        position = 0
+        while position < len(self.tokens):
+            position = self._parse_clause(position)
+        return self.clauses, self.diagnostics
+
+    def _parse_clause(self, start: int) -> int:
+        """Parse the clause that begins at `start`; return where the next one begins."""
+        parser = _lark().parse_interactive("", start="clause")
+        position = start
+        while position < len(self.tokens):
+            token = self.tokens[position]
+            if token.type in _LEXICAL_ERRORS:
+                self._report_lexical_error(token)
+                resume = self._resynchronise(position + 1)
+                self._remember_names(start, resume)
+                return resume
+            try:
+                parser.feed_token(token)
+            except UnexpectedToken as error:
+                return self._recover(parser, start, position, error)
+            position += 1
+            if token.type == "FULL_STOP":
+                self._finish(parser, token)
+                return position
+        return self._recover_at_end(parser, start)
+
+    def _recover(self, parser, start: int, position: int, error: UnexpectedToken) -> int:
+        token = self.tokens[position]
+        previous = self.tokens[position - 1] if position > start else None
+        if (
+            previous is not None
+            and "FULL_STOP" in error.expected
+            and token.line > previous.end_line
+            and token.type in _CLAUSE_STARTS
+        ):
+            full_stop = _synthetic_full_stop(previous)
+            parser.feed_token(full_stop)
+            self._report_missing_full_stop(previous)
+            self._finish(parser, full_stop)
+            return position
+        self._report_unexpected(token, error.expected, previous)
+        resume = self._resynchronise(position + (position == start))
+        self._remember_names(start, resume)
+        return resume
+
+    def _recover_at_end(self, parser, start: int) -> int:
+        last = self.tokens[-1]
+        try:
+            parser.feed_token(_synthetic_full_stop(last))
+            self._finish(parser, last)
+        except UnexpectedInput:
+            expected = parser.accepts()
+            self._remember_names(start, len(self.tokens))
+            self.diagnostics.append(
+                self._diagnostic(
+                    _token_span(last).after(),
+                    "E001",
+                    f"unexpected end of file; expected {_describe_expected(expected)}",
+                    "finish the clause and end it with `.`",
+                )
+            )
+        else:
+            self._report_missing_full_stop(last)
+        return len(self.tokens)
+
+    def _remember_names(self, start: int, stop: int) -> None:
+        self.unparsed_names.update(
+            token.value for token in self.tokens[start:stop] if token.type == "NAME"
+        )
+
+    def _resynchronise(self, position: int) -> int:
+        """Skip to just past the next `.`, or to a clause start at the beginning of a line."""
+        while position < len(self.tokens):
+            token = self.tokens[position]
+            if token.type == "FULL_STOP":
+                return position + 1
+            if token.type in _LEXICAL_ERRORS:
+                self._report_lexical_error(token)
+            elif token.column == 1 and token.type in _CLAUSE_STARTS:
+                return position
+            position += 1
+        return position
+
+    def _finish(self, parser, last: Token) -> None:
+        try:
+            tree = parser.feed_eof(last)
+        except UnexpectedInput as error:
+            self._report_unexpected(last, getattr(error, "expected", set()), None)
+            return
+        clause = _build_clause(tree, self)
+        if clause is not None:
+            self.clauses.append(clause)
+
+    def _report_lexical_error(self, token: Token) -> None:
+        code = _LEXICAL_ERRORS[token.type]
+        span = _token_span(token)
+        if token.type == "INVALID":
+            message, hint = f"unexpected character `{token.value}`", _character_hint(token.value)
+        elif token.type == "UNTERMINATED_STRING":
+            message, hint = "unterminated string", 'close the string with `"` on the same line'
+        else:
+            span = self.source.span_at(token.start_pos, 2)
+            message, hint = "unterminated block comment", "close the comment with `*/`"
+        self.diagnostics.append(self._diagnostic(span, code, message, hint))
+
+    def _report_missing_full_stop(self, previous: Token) -> None:
+        self.diagnostics.append(
+            self._diagnostic(
+                _token_span(previous).after(),
+                "E004",
+                "missing `.` at the end of the clause",
+                "end every clause with `.`",
+            )
+        )
+
+    def _report_unexpected(self, token: Token, expected: set[str], previous: Token | None) -> None:
+        message = f"unexpected {_describe_token(token)}; expected {_describe_expected(expected)}"
+        self.diagnostics.append(
+            self._diagnostic(
+                _token_span(token), "E001", message, _unexpected_hint(token, expected, previous)
+            )
+        )
+
+    def _diagnostic(self, span: Span, code: str, message: str, hint: str | None) -> Diagnostic:
+        return Diagnostic(self.source, span, code, message, hint)
+
+    def report(self, span: Span, code: str, message: str, hint: str | None = None) -> None:
+        self.diagnostics.append(self._diagnostic(span, code, message, hint))
+
+
+def _synthetic_full_stop(after: Token) -> Token:
+    return Token.new_borrow_pos("FULL_STOP", ".", after)
+
+
+def _token_span(token: Token) -> Span:
+    return Span(
+        token.start_pos, token.end_pos, token.line, token.column, token.end_line, token.end_column
+    )
+
+
+def _describe_token(token: Token) -> str:
+    if token.type in _KEYWORDS:
+        return f"keyword `{token.value}`"
+    if token.type in _PUNCTUATION:
+        return f"`{token.value}`"
+    kind = {
+        "NAME": "name",
+        "VARIABLE": "variable",
+        "INT": "number",
+        "FLOAT": "number",
+        "DIGIT_NAME": "constant",
+        "STRING": "string",
+    }.get(token.type, "token")
+    value = token.value if len(token.value) <= 30 else token.value[:27] + "..."
+    return f"{kind} `{value}`"
+
+
+def _describe_expected(expected: set[str]) -> str:
+    names: list[str] = []
+    for terminal in sorted(expected, key=_expected_order):
+        if terminal in _KEYWORDS:
+            name = f"`{terminal.lower()}`"
+        else:
+            name = _EXPECTED_NAMES.get(terminal, terminal.lower())
+        if name not in names:
+            names.append(name)
+    if not names:
+        return "nothing more"
+    if len(names) == 1:
+        return names[0]
+    return f"{', '.join(names[:-1])} or {names[-1]}"
+
+
+def _expected_order(terminal: str) -> tuple[int, str]:
+    ranking = ["NAME", "VARIABLE", "INT", "FLOAT", "DIGIT_NAME", "STRING"]
+    return (ranking.index(terminal) if terminal in ranking else len(ranking), terminal)
+
+
+def _unexpected_hint(token: Token, expected: set[str], previous: Token | None) -> str | None:
+    if token.type in _KEYWORDS and "NAME" in expected:
+        return f"`{token.value}` is a reserved word; choose another name"
+    if token.type == "VARIABLE" and "NAME" in expected and "VARIABLE" not in expected:
+        return "predicate, type and constant names start with a lowercase letter"
+    if token.type == "NAME" and "VARIABLE" in expected and previous is not None:
+        return None
+    if "FULL_STOP" in expected and token.type in _CLAUSE_STARTS:
+        return "did you forget a `.` or a `,`?"
+    if token.type == "FULL_STOP":
+        return "the clause ends too early"
+    return None
+
+
+def _character_hint(character: str) -> str | None:
+    hints = {
+        "'": 'quote strings with `"`',
+        ";": "disjunction is written as two rules with the same head",
+        "|": "disjunction is written as two rules with the same head",
+        "&": "conjunction is written with `,`",
+        "~": "negation is written `not p(X)`",
+        "!": "negation is written `not p(X)`",
+        "-": "a negative number is not allowed here; rule weights lie in [0, 1]",
+    }
+    return hints.get(character)
+
+
+# --- tree → syntax tree -------------------------------------------------------------
+
+
+def _build_clause(tree: Tree, parser: _ClauseParser) -> ast.Clause | None:
+    (node,) = tree.children
+    if node.data == "rule":
+        return _build_rule(node, parser)
+    declaration = next(child for child in node.children if isinstance(child, Tree))
+    span = _tree_span(node)
+    builder = {
+        "env_decl": _build_env,
+        "type_decl": _build_type,
+        "valuation_decl": _build_valuation,
+        "action_decl": _build_action,
+        "option_decl": _build_option,
+    }[declaration.data]
+    return builder(declaration, span, parser)
+
+
+def _tree_span(tree: Tree) -> Span:
+    tokens = list(tree.scan_values(lambda value: isinstance(value, Token)))
+    return _token_span(tokens[0]).to(_token_span(tokens[-1]))
+
+
+def _subtrees(tree: Tree, data: str) -> list[Tree]:
+    return [child for child in tree.children if isinstance(child, Tree) and child.data == data]
+
+
+def _tokens(tree: Tree, *types: str) -> list[Token]:
+    return [child for child in tree.children if isinstance(child, Token) and child.type in types]
+
+
+def _build_rule(tree: Tree, parser: _ClauseParser) -> ast.Rule:
+    weight, weight_span = None, ast.NO_SPAN
+    for weight_tree in _subtrees(tree, "weight"):
+        (token,) = weight_tree.children
+        weight, weight_span = _finite_number(token, parser), _token_span(token)
+    (head_tree,) = _subtrees(tree, "atom")
+    body = tuple(
+        _build_literal(literal)
+        for body_tree in _subtrees(tree, "body")
+        for literal in _subtrees(body_tree, "literal")
+    )
+    return ast.Rule(_build_atom(head_tree), body, weight, _tree_span(tree), weight_span)
+
+
+def _build_literal(tree: Tree) -> ast.Literal:
+    negated = bool(_subtrees(tree, "negation"))
+    (atom_tree,) = _subtrees(tree, "atom")
+    return ast.Literal(_build_atom(atom_tree), negated, _tree_span(tree))
+
+
+def _build_atom(tree: Tree) -> ast.Atom:
+    (name,) = _tokens(tree, "NAME")
+    args = tuple(_build_term(term) for term in _subtrees(tree, "term"))
+    return ast.Atom(name.value, args, _tree_span(tree), _token_span(name))
+
+
+def _build_term(tree: Tree) -> ast.Term:
+    (child,) = tree.children
+    if isinstance(child, Token):
+        return ast.Variable(child.value, _token_span(child))
+    return _build_constant(child)
+
+
+def _build_constant(tree: Tree) -> ast.Constant:
+    (token,) = tree.children
+    return ast.Constant(token.value, _token_span(token))
+
+
+def _build_signature(tree: Tree) -> ast.Signature:
+    name, *types = _tokens(tree, "NAME")
+    arg_types = tuple(ast.Name(token.value, _token_span(token)) for token in types)
+    return ast.Signature(name.value, arg_types, _tree_span(tree), _token_span(name))
+
+
+def _build_keywords(tree: Tree, parser: _ClauseParser) -> tuple[ast.Keyword, ...]:
+    keywords = []
+    for keywords_tree in _subtrees(tree, "keywords"):
+        for keyword in _subtrees(keywords_tree, "keyword"):
+            (name,) = _tokens(keyword, "NAME")
+            (value_tree,) = _subtrees(keyword, "value")
+            keywords.append(
+                ast.Keyword(
+                    name.value,
+                    _build_value(value_tree, parser),
+                    _tree_span(keyword),
+                    _tree_span(value_tree),
+                )
+            )
+    return tuple(keywords)
+
+
+def _build_value(tree: Tree, parser: _ClauseParser) -> ast.Value:
+    (child,) = tree.children
+    if isinstance(child, Tree):
+        return tuple(_build_value(item, parser) for item in _subtrees(child, "value"))
+    kind = child.type
+    if kind == "INT":
+        return int(child.value)
+    if kind == "FLOAT":
+        number = _finite_number(child, parser)
+        return float("nan") if number is None else number
+    if kind in ("TRUE", "FALSE"):
+        return kind == "TRUE"
+    if kind == "STRING":
+        return _decode_string(child, parser)
+    return ast.Name(child.value, _token_span(child))
+
+
+def _finite_number(token: Token, parser: _ClauseParser) -> float | None:
+    number = float(token.value)
+    if math.isfinite(number):
+        return number
+    parser.report(
+        _token_span(token),
+        "E005",
+        f"number `{token.value}` is too large",
+        "use a number below 1e308",
+    )
+    return None
+
+
+def _decode_string(token: Token, parser: _ClauseParser) -> str:
+    def replace(match: re.Match[str]) -> str:
+        escaped = match.group(1)
+        if escaped in _STRING_ESCAPES:
+            return _STRING_ESCAPES[escaped]
+        offset = token.start_pos + match.start()
+        parser.report(
+            parser.source.span_at(offset, 2),
+            "E005",
+            f"unknown escape `\\{escaped}` in string",
+            'the escapes are `\\"`, `\\\\`, `\\n` and `\\t`',
+        )
+        return escaped
+
+    return re.sub(r"\\(.)", replace, token.value[1:-1])
+
+
+def _build_env(tree: Tree, span: Span, parser: _ClauseParser) -> ast.EnvDecl:
+    (name,) = _tokens(tree, "NAME")
+    return ast.EnvDecl(name.value, _build_keywords(tree, parser), span, _token_span(name))
+
+
+def _build_type(tree: Tree, span: Span, parser: _ClauseParser) -> ast.TypeDecl:
+    (name,) = _tokens(tree, "NAME")
+    constants = tuple(
+        _build_constant(constant)
+        for constant_list in _subtrees(tree, "constant_list")
+        for constant in _subtrees(constant_list, "constant")
+    )
+    return ast.TypeDecl(name.value, constants, span, _token_span(name))
+
+
+def _build_valuation(tree: Tree, span: Span, parser: _ClauseParser) -> ast.ValuationDecl:
+    (signature,) = _subtrees(tree, "signature")
+    strings = _tokens(tree, "STRING")
+    binding = _decode_string(strings[0], parser) if strings else None
+    binding_span = _token_span(strings[0]) if strings else ast.NO_SPAN
+    return ast.ValuationDecl(_build_signature(signature), binding, span, binding_span)
+
+
+def _build_action(tree: Tree, span: Span, parser: _ClauseParser) -> ast.ActionDecl:
+    (signature,) = _subtrees(tree, "signature")
+    (action,) = _tokens(tree, "NAME")
+    return ast.ActionDecl(
+        _build_signature(signature), ast.Name(action.value, _token_span(action)), span
+    )
+
+
+def _build_option(tree: Tree, span: Span, parser: _ClauseParser) -> ast.OptionDecl:
+    (signature,) = _subtrees(tree, "signature")
+    (name_list,) = _subtrees(tree, "name_list")
+    choices = tuple(ast.Name(tok.value, _token_span(tok)) for tok in _tokens(name_list, "NAME"))
+    return ast.OptionDecl(_build_signature(signature), choices, _build_keywords(tree, parser), span)
