@@ -81,7 +81,7 @@ def arity_problem(function: Callable, arity: int) -> str | None:
     if required <= wanted and (accepts_any or wanted <= len(positional)):
         return None
     noun = "parameter" if len(positional) == 1 else "parameters"
-    return f"takes {len(positional)} positional {noun} but needs {wanted}"
+    return f"takes {len(positional)} positional {noun}"
 
 
 def _load_module(binding: Binding, base_directory: Path) -> tuple[ModuleType | None, str | None]:
@@ -90,7 +90,7 @@ def _load_module(binding: Binding, base_directory: Path) -> tuple[ModuleType | N
             return _load_file(base_directory / binding.module), None
         return importlib.import_module(binding.module), None
     except FileNotFoundError:
-        return None, f"no file `{binding.module}` in {base_directory}"
+        return None, f"no file `{binding.module}` next to the rule file"
     except ModuleNotFoundError as error:
         return None, f"no module named `{error.name or binding.module}`"
     except SyntaxError as error:

@@ -182,7 +182,7 @@ class _Checker:
                     self.report(
                         constant.span,
                         "E106",
-                        f"constant `{constant.name}` is already {_a(owner)}",
+                        f"constant `{constant.name}` already belongs to type `{owner}`",
                         "a constant belongs to exactly one type",
                     )
                     continue
@@ -375,7 +375,9 @@ class _Checker:
                 self.report(
                     span,
                     "E109",
-                    f"`{binding.describe()}` {problem} for `{decl.signature.indicator}`",
+                    f"`{binding.describe()}` {problem}, but `{decl.signature.indicator}` passes "
+                    f"{decl.signature.arity + 1}: the observation batch and "
+                    f"{_count(decl.signature.arity, 'argument')}",
                     f"a valuation function takes the observation batch, then one argument per "
                     f"predicate argument: `def {binding.function}(obs"
                     + "".join(f", {t.value}" for t in decl.signature.arg_types)
@@ -451,8 +453,8 @@ class _Checker:
         head_known = self.check_arity(rule.head)
         if atoms_known and head_known:
             self.check_types(rule)
-        self.check_safety(rule)
-        self.check_singletons(rule)
+        unsafe = self.check_safety(rule)
+        self.check_singletons(rule, unsafe)
 
     def check_head(self, rule: ast.Rule) -> None:
         info = self.predicates[rule.head.predicate]
@@ -509,7 +511,7 @@ class _Checker:
 
     def check_types(self, rule: ast.Rule) -> None:
         """A variable or constant whose types disagree makes every grounding of the rule dead."""
-        first_seen: dict[str, tuple[str, ast.Atom]] = {}
+        first_seen: dict[str, tuple[str, ast.Atom, int]] = {}
         for atom in [*(literal.atom for literal in rule.body), rule.head]:
             info = self.predicates[atom.predicate]
             typed_args = zip(atom.args, info.types, strict=True)
@@ -521,16 +523,17 @@ class _Checker:
                 if arg.is_anonymous or expected is None:
                     continue
                 if arg.name not in first_seen:
-                    first_seen[arg.name] = (expected, atom)
+                    first_seen[arg.name] = (expected, atom, position)
                     continue
-                seen_type, seen_atom = first_seen[arg.name]
+                seen_type, seen_atom, seen_position = first_seen[arg.name]
                 if seen_type != expected:
                     self.dead_rules.add(id(rule))
                     self.report(
                         arg.span,
                         "E103",
-                        f"`{arg.name}` is {_a(expected)} in `{atom.predicate}` but "
-                        f"{_a(seen_type)} in `{seen_atom.predicate}`, so the rule can never fire",
+                        f"`{arg.name}` is {_a(expected)} as argument {position} of "
+                        f"`{atom.predicate}` but {_a(seen_type)} as argument {seen_position} of "
+                        f"`{seen_atom.predicate}`, so the rule can never fire",
                         "no constant has both types; use separate variables or fix a declaration",
                     )
 
@@ -539,7 +542,7 @@ class _Checker:
     ) -> bool:
         actual = self.constant_types.get(constant.name)
         if actual is None:
-            lookalike = variable_lookalike(constant.name) if constant.starts_with_digit else None
+            lookalike = variable_lookalike(constant.name)
             hint = (
                 f"variables start with an uppercase letter: did you mean `{lookalike}`?"
                 if lookalike
@@ -561,7 +564,8 @@ class _Checker:
             return False
         return True
 
-    def check_safety(self, rule: ast.Rule) -> None:
+    def check_safety(self, rule: ast.Rule) -> set[str]:
+        """Report variables no positive body atom binds; return their names."""
         bound = {
             arg.name
             for literal in rule.body
@@ -590,15 +594,15 @@ class _Checker:
                 "every variable of the head and of a negated atom must also occur in a "
                 "positive body atom",
             )
+        return reported
 
-    def check_singletons(self, rule: ast.Rule) -> None:
+    def check_singletons(self, rule: ast.Rule, unsafe: set[str]) -> None:
         occurrences: dict[str, list[ast.Variable]] = defaultdict(list)
         for atom in [rule.head, *(literal.atom for literal in rule.body)]:
             for variable in atom.variables():
                 occurrences[variable.name].append(variable)
-        head_names = {variable.name for variable in rule.head.variables()}
         for name, found in occurrences.items():
-            if len(found) == 1 and not name.startswith("_") and name not in head_names:
+            if len(found) == 1 and not name.startswith("_") and name not in unsafe:
                 self.report(
                     found[0].span,
                     "W201",
@@ -613,10 +617,13 @@ class _Checker:
             for literal in rule.body:
                 edges[rule.head.predicate].add(literal.atom.predicate)
         component = _strongly_connected(edges)
+        reported: set[int] = set()
         for rule in self.program.rules:
             for literal in rule.body:
                 head, body = rule.head.predicate, literal.atom.predicate
-                if literal.negated and component.get(head) == component.get(body, object()):
+                cycle = component.get(head)
+                if literal.negated and cycle == component.get(body) and cycle not in reported:
+                    reported.add(cycle)
                     self.report(
                         literal.span,
                         "E107",
@@ -687,8 +694,7 @@ class _Checker:
 
 
 def _looks_like_variable(constant: ast.Constant) -> bool:
-    name = constant.name
-    return name[0].isdigit() and len(name) > 1 and (name[0] == "0" or not name.isdigit())
+    return variable_lookalike(constant.name) is not None
 
 
 def _count(number: int, singular: str, plural: str | None = None) -> str:

@@ -184,8 +184,8 @@ class _ClauseParser:
             token = self.tokens[position]
             if token.type == "FULL_STOP":
                 return position + 1
-            if token.type in _LEXICAL_ERRORS:
-                self._report_lexical_error(token)
+            if token.type in ("UNTERMINATED_STRING", "UNTERMINATED_COMMENT"):
+                self._report_lexical_error(token)  # it hides the rest of the line or file
             elif token.column == 1 and token.type in _CLAUSE_STARTS:
                 return position
             position += 1
@@ -197,9 +197,12 @@ class _ClauseParser:
         except UnexpectedInput as error:
             self._report_unexpected(last, getattr(error, "expected", set()), None)
             return
+        reported = len(self.diagnostics)
         clause = _build_clause(tree, self)
-        if clause is not None:
+        if len(self.diagnostics) == reported:
             self.clauses.append(clause)
+        else:  # a bad escape or number: checking the clause would only repeat the error
+            self.unparsed_names.update(token.value for token in tree.scan_values(_is_name))
 
     def _report_lexical_error(self, token: Token) -> None:
         code = _LEXICAL_ERRORS[token.type]
@@ -236,6 +239,10 @@ class _ClauseParser:
 
     def report(self, span: Span, code: str, message: str, hint: str | None = None) -> None:
         self.diagnostics.append(self._diagnostic(span, code, message, hint))
+
+
+def _is_name(value: object) -> bool:
+    return isinstance(value, Token) and value.type == "NAME"
 
 
 def _synthetic_full_stop(after: Token) -> Token:

@@ -16,10 +16,6 @@ def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
     return f"did you mean `{match}`?" if match else None
 
 
-_DIGIT_LOOKALIKES = {"0": "O", "1": "I", "2": "Z", "5": "S", "6": "G", "8": "B"}
-
-
 def variable_lookalike(token: str) -> str | None:
-    """`O2` for `02`: the variable a digit-led constant was probably meant to be."""
-    first = _DIGIT_LOOKALIKES.get(token[0])
-    return first + token[1:] if first else None
+    """`O2` for `02`: the variable a zero-led constant was probably meant to be."""
+    return "O" + token[1:] if len(token) > 1 and token[0] == "0" else None
