@@ -126,20 +126,21 @@ class _ClauseParser:
                 return resume
             try:
                 parser.feed_token(token)
-            except UnexpectedToken as error:
-                return self._recover(parser, start, position, error)
+            except UnexpectedToken:
+                return self._recover(parser, start, position)
             position += 1
             if token.type == "FULL_STOP":
                 self._finish(parser, token)
                 return position
         return self._recover_at_end(parser, start)
 
-    def _recover(self, parser, start: int, position: int, error: UnexpectedToken) -> int:
+    def _recover(self, parser, start: int, position: int) -> int:
         token = self.tokens[position]
         previous = self.tokens[position - 1] if position > start else None
+        expected = parser.accepts()  # exact, unlike the LALR lookahead set in the error
         if (
             previous is not None
-            and "FULL_STOP" in error.expected
+            and "FULL_STOP" in expected
             and token.line > previous.end_line
             and token.type in _CLAUSE_STARTS
         ):
@@ -148,18 +149,20 @@ class _ClauseParser:
             self._report_missing_full_stop(previous)
             self._finish(parser, full_stop)
             return position
-        self._report_unexpected(token, error.expected, previous)
+        self._report_unexpected(token, expected, previous)
         resume = self._resynchronise(position + (position == start))
         self._remember_names(start, resume)
         return resume
 
     def _recover_at_end(self, parser, start: int) -> int:
         last = self.tokens[-1]
-        try:
-            parser.feed_token(_synthetic_full_stop(last))
-            self._finish(parser, last)
-        except UnexpectedInput:
-            expected = parser.accepts()
+        expected = parser.accepts()
+        if "FULL_STOP" in expected:
+            full_stop = _synthetic_full_stop(last)
+            parser.feed_token(full_stop)
+            self._report_missing_full_stop(last)
+            self._finish(parser, full_stop)
+        else:
             self._remember_names(start, len(self.tokens))
             self.diagnostics.append(
                 self._diagnostic(
@@ -169,8 +172,6 @@ class _ClauseParser:
                     "finish the clause and end it with `.`",
                 )
             )
-        else:
-            self._report_missing_full_stop(last)
         return len(self.tokens)
 
     def _remember_names(self, start: int, stop: int) -> None:
