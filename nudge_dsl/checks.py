@@ -512,6 +512,7 @@ class _Checker:
     def check_types(self, rule: ast.Rule) -> None:
         """A variable or constant whose types disagree makes every grounding of the rule dead."""
         first_seen: dict[str, tuple[str, ast.Atom, int]] = {}
+        conflicting: set[str] = set()
         for atom in [*(literal.atom for literal in rule.body), rule.head]:
             info = self.predicates[atom.predicate]
             typed_args = zip(atom.args, info.types, strict=True)
@@ -526,7 +527,8 @@ class _Checker:
                     first_seen[arg.name] = (expected, atom, position)
                     continue
                 seen_type, seen_atom, seen_position = first_seen[arg.name]
-                if seen_type != expected:
+                if seen_type != expected and arg.name not in conflicting:
+                    conflicting.add(arg.name)
                     self.dead_rules.add(id(rule))
                     self.report(
                         arg.span,

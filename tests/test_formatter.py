@@ -3,12 +3,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from conftest import GOLDEN_RULES, SHIPPED_RULES
 from hypothesis import given, settings
-from strategies import programs
 
+from conftest import GOLDEN_RULES, SHIPPED_RULES
 from nudge_dsl.formatter import format_program, format_text
 from nudge_dsl.parser import parse_text
+from strategies import programs
 
 FORMATTABLE = [p for p in [*SHIPPED_RULES, *GOLDEN_RULES] if parse_text(p.read_text()).ok]
 

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from conftest import GOLDEN_RULES, SHIPPED_RULES
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from conftest import GOLDEN_RULES, SHIPPED_RULES
 from nudge_dsl.fuzzing import exercise, mutants
 from nudge_dsl.source import SourceFile
 

@@ -1,0 +1,3 @@
+from nudge_dsl.cli.app import main
+
+main()
