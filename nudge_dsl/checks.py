@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import itertools
 from collections import defaultdict
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 from . import ast, bindings
 from .diagnostics import Diagnostic, sort_diagnostics
@@ -23,10 +24,41 @@ OPTION_KEYWORDS = ("hidden", "checkpoint", "frozen")
 
 
 @dataclass(frozen=True)
+class PredicateSymbol:
+    """What the checker learned of a predicate: its kind, argument types and where it is."""
+
+    name: str
+    kind: str  # "valuation", "action", "option" or "derived"
+    arg_types: tuple[str | None, ...]
+    span: Span
+    declaration: ast.Declaration | None = None
+
+    @property
+    def arity(self) -> int:
+        return len(self.arg_types)
+
+    @property
+    def indicator(self) -> str:
+        return f"{self.name}/{self.arity}"
+
+
+@dataclass(frozen=True)
+class Symbols:
+    """The symbol table of a checked program, for the compiler and the runtime."""
+
+    types: Mapping[str, tuple[str, ...]]
+    predicates: Mapping[str, PredicateSymbol]
+    functions: Mapping[str, Callable]
+    environment: EnvironmentInfo | None
+    environment_decl: ast.EnvDecl | None
+
+
+@dataclass(frozen=True)
 class CheckResult:
     source: SourceFile
     program: ast.Program
     diagnostics: tuple[Diagnostic, ...]
+    symbols: Symbols | None = None
 
     @property
     def errors(self) -> tuple[Diagnostic, ...]:
@@ -38,13 +70,19 @@ class CheckResult:
 
 
 def check_source(
-    source: SourceFile, environments: EnvironmentResolver = find_environment
+    source: SourceFile,
+    environments: EnvironmentResolver = find_environment,
+    valuations: Mapping[str, Callable] | None = None,
 ) -> CheckResult:
-    """Parse and check a file; syntax and semantic diagnostics together, sorted."""
+    """Parse and check a file; syntax and semantic diagnostics together, sorted.
+
+    `valuations` supplies functions for valuation predicates by name, in place of their
+    bindings (tests and programmatic use); they are arity-checked all the same.
+    """
     parsed = parse(source)
-    semantic = check_program(parsed, source, environments)
-    diagnostics = sort_diagnostics([*parsed.diagnostics, *semantic])
-    return CheckResult(source, parsed.program, tuple(diagnostics))
+    checker = _Checker(source, parsed.program, environments, parsed.unparsed_names, valuations)
+    diagnostics = sort_diagnostics([*parsed.diagnostics, *checker.run()])
+    return CheckResult(source, parsed.program, tuple(diagnostics), checker.symbols())
 
 
 def check_program(
@@ -71,11 +109,14 @@ class _Checker:
         program: ast.Program,
         environments: EnvironmentResolver,
         unparsed_names: frozenset[str],
+        valuations: Mapping[str, Callable] | None = None,
     ) -> None:
         self.source = source
         self.program = program
         self.environments = environments
         self.unparsed_names = unparsed_names
+        self.supplied_functions = dict(valuations or {})
+        self.functions: dict[str, Callable] = {}
         self.diagnostics: list[Diagnostic] = []
         self.types: dict[str, ast.TypeDecl] = {}
         self.constant_types: dict[str, str] = {}
@@ -84,10 +125,25 @@ class _Checker:
         self.environment_decl: ast.EnvDecl | None = None
         self.options: dict[str, ast.OptionDecl] = {}
         self.cyclic_options: set[str] = set()
+        self.unsafe_head_positions: set[tuple[str, int]] = set()
         self.dead_rules: set[int] = set()
 
     def report(self, span: Span, code: str, message: str, hint: str | None = None) -> None:
         self.diagnostics.append(Diagnostic(self.source, span, code, message, hint))
+
+    def symbols(self) -> Symbols:
+        types = {name: tuple(c.name for c in decl.constants) for name, decl in self.types.items()}
+        predicates = {
+            name: PredicateSymbol(name, info.kind, tuple(info.types), info.span, info.declaration)
+            for name, info in self.predicates.items()
+        }
+        return Symbols(
+            MappingProxyType(types),
+            MappingProxyType(predicates),
+            MappingProxyType(dict(self.functions)),
+            self.environment,
+            self.environment_decl,
+        )
 
     def run(self) -> list[Diagnostic]:
         self.collect_environment()
@@ -101,6 +157,7 @@ class _Checker:
         self.infer_derived_types()
         for rule in self.program.rules:
             self.check_rule(rule)
+        self.check_inferred_types()
         self.check_stratification()
         self.check_duplicate_rules()
         self.check_unused()
@@ -357,21 +414,29 @@ class _Checker:
             if info is None or info.declaration is not decl:
                 continue
             span = decl.binding_span if decl.binding is not None else decl.signature.name_span
-            binding = bindings.parse_binding(decl.binding, decl.signature.name, module)
-            if binding is None:
-                self.report_missing_valuation_module(decl, span)
-                continue
-            resolution = bindings.resolve(binding, self.source.directory)
-            if resolution.function is None:
-                self.report(
-                    span,
-                    "E108",
-                    f"valuation `{decl.signature.indicator}`: {resolution.problem}",
-                    resolution.hint,
-                )
-                continue
-            problem = bindings.arity_problem(resolution.function, decl.signature.arity)
-            if problem is not None:
+            name = decl.signature.name
+            if name in self.supplied_functions:
+                function = self.supplied_functions[name]
+                binding = bindings.Binding("<supplied>", getattr(function, "__name__", name), False)
+            else:
+                binding = bindings.parse_binding(decl.binding, name, module)
+                if binding is None:
+                    self.report_missing_valuation_module(decl, span)
+                    continue
+                resolution = bindings.resolve(binding, self.source.directory)
+                if resolution.function is None:
+                    self.report(
+                        span,
+                        "E108",
+                        f"valuation `{decl.signature.indicator}`: {resolution.problem}",
+                        resolution.hint,
+                    )
+                    continue
+                function = resolution.function
+            problem = bindings.arity_problem(function, decl.signature.arity)
+            if problem is None:
+                self.functions[name] = function
+            else:
                 self.report(
                     span,
                     "E109",
@@ -418,6 +483,20 @@ class _Checker:
                     if inferred is not None and info.types[position] is None:
                         info.types[position] = inferred
                         changed = True
+
+    def check_inferred_types(self) -> None:
+        for info in self.predicates.values():
+            if info.kind != "derived" or info.name in self.unparsed_names:
+                continue
+            for position, type_name in enumerate(info.types, start=1):
+                if type_name is None and (info.name, position) not in self.unsafe_head_positions:
+                    self.report(
+                        info.span,
+                        "E120",
+                        f"the type of argument {position} of `{info.name}` cannot be inferred",
+                        "bind the argument in a rule body through a declared predicate, "
+                        "or write a constant",
+                    )
 
     def variable_types(self, rule: ast.Rule) -> dict[str, str]:
         """The first type each variable meets in the rule's body."""
@@ -577,6 +656,11 @@ class _Checker:
         unsafe: list[tuple[ast.Variable, str]] = [
             (arg, "the head") for arg in rule.head.variables() if arg.name not in bound
         ]
+        self.unsafe_head_positions |= {
+            (rule.head.predicate, position)
+            for position, arg in enumerate(rule.head.args, start=1)
+            if isinstance(arg, ast.Variable) and arg.name not in bound
+        }
         unsafe += [
             (arg, f"`not {literal.atom.predicate}`")
             for literal in rule.body

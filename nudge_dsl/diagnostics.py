@@ -52,6 +52,7 @@ CODES: dict[str, Code] = {
         Code("E117", Severity.ERROR, "cycle in the option hierarchy"),
         Code("E118", Severity.ERROR, "rule for an option that its parent chooses neurally"),
         Code("E119", Severity.ERROR, "empty type"),
+        Code("E120", Severity.ERROR, "argument type that cannot be inferred"),
         Code("W201", Severity.WARNING, "singleton variable"),
         Code("W202", Severity.WARNING, "duplicate rule"),
         Code("W203", Severity.WARNING, "unused declaration"),
