@@ -6,7 +6,6 @@ a root cause is reported once, where it occurs, with a hint where one exists.
 
 from __future__ import annotations
 
-import itertools
 from collections import defaultdict
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
@@ -15,6 +14,7 @@ from types import MappingProxyType
 from . import ast, bindings
 from .diagnostics import Diagnostic, sort_diagnostics
 from .environments import EnvironmentInfo, EnvironmentResolver, find_environment, known_environments
+from .graphs import strongly_connected_components
 from .parser import ParseResult, parse
 from .source import SourceFile, Span
 from .suggest import did_you_mean, variable_lookalike
@@ -666,19 +666,28 @@ class _Checker:
             for literal in rule.body
             if literal.negated
             for arg in literal.atom.variables()
-            if arg.name not in bound and not arg.is_anonymous
+            if arg.name not in bound or arg.is_anonymous
         ]
         reported: set[str] = set()
         for variable, where in unsafe:
-            if variable.name in reported:
+            if variable.name in reported and not variable.is_anonymous:
                 continue
             reported.add(variable.name)
+            if variable.is_anonymous:
+                hint = (
+                    '`not p(X, _)` would read as "some Y with not p(X, Y)"; for "no Y", '
+                    "derive `has_p(X) :- p(X, _).` and write `not has_p(X)`"
+                )
+            else:
+                hint = (
+                    "every variable of the head and of a negated atom must also occur in a "
+                    "positive body atom"
+                )
             self.report(
                 variable.span,
                 "E104",
                 f"variable `{variable.name}` in {where} is not bound by a positive body atom",
-                "every variable of the head and of a negated atom must also occur in a "
-                "positive body atom",
+                hint,
             )
         return reported
 
@@ -702,7 +711,7 @@ class _Checker:
         for rule in self.program.rules:
             for literal in rule.body:
                 edges[rule.head.predicate].add(literal.atom.predicate)
-        component = _strongly_connected(edges)
+        component = strongly_connected_components(edges)
         reported: set[int] = set()
         for rule in self.program.rules:
             for literal in rule.body:
@@ -877,52 +886,6 @@ def _find_path(children: dict[str, list[str]], start: str, goal: str) -> list[st
                 visited.add(child)
                 stack.append((child, [*path, child]))
     return None
-
-
-def _strongly_connected(edges: dict[str, set[str]]) -> dict[str, int]:
-    """Tarjan's algorithm, iteratively: predicate name → component number."""
-    index: dict[str, int] = {}
-    low: dict[str, int] = {}
-    component: dict[str, int] = {}
-    stack: list[str] = []
-    on_stack: set[str] = set()
-    counter = itertools.count()
-    nodes = sorted(set(edges) | {b for bodies in edges.values() for b in bodies})
-    for root in nodes:
-        if root in index:
-            continue
-        work = [(root, iter(sorted(edges.get(root, ()))))]
-        index[root] = low[root] = next(counter)
-        stack.append(root)
-        on_stack.add(root)
-        while work:
-            node, successors = work[-1]
-            advanced = False
-            for successor in successors:
-                if successor not in index:
-                    index[successor] = low[successor] = next(counter)
-                    stack.append(successor)
-                    on_stack.add(successor)
-                    work.append((successor, iter(sorted(edges.get(successor, ())))))
-                    advanced = True
-                    break
-                if successor in on_stack:
-                    low[node] = min(low[node], index[successor])
-            if advanced:
-                continue
-            work.pop()
-            if work:
-                parent = work[-1][0]
-                low[parent] = min(low[parent], low[node])
-            if low[node] == index[node]:
-                number = len(set(component.values()))
-                while True:
-                    member = stack.pop()
-                    on_stack.discard(member)
-                    component[member] = number
-                    if member == node:
-                        break
-    return component
 
 
 def _canonical_rule(rule: ast.Rule) -> tuple:

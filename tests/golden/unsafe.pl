@@ -1,6 +1,7 @@
-% expect: 10:9: error[E104]: variable `E` in the head is not bound by a positive body atom
-% expect: 11:33: error[E104]: variable `E` in `not near` is not bound by a positive body atom
-% expect: 13:12: error[E104]: variable `X` in the head is not bound by a positive body atom
+% expect: 11:9: error[E104]: variable `E` in the head is not bound by a positive body atom
+% expect: 12:33: error[E104]: variable `E` in `not near` is not bound by a positive body atom
+% expect: 13:37: error[E104]: variable `_` in `not near` is not bound by a positive body atom
+% expect: 14:12: error[E104]: variable `X` in the head is not bound by a positive body atom
 % Variables that no positive body atom binds.
 :- type agent = [agent].
 :- type enemy = [e1, e2].

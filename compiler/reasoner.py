@@ -1,0 +1,228 @@
+"""Stage 5, forward chaining: the compiled program as a `torch.nn.Module`.
+
+`TensorProgram(obs)` returns the truth value of every ground atom, shape (B, G). Each
+layer gathers body atoms, multiplies them (soft-and), soft-ors rows within a group,
+multiplies groups and the rule weight, and soft-ors instances into their head atom. The
+soft-or is a per-sample log-sum-exp with temperature γ, computed by segment reductions
+(`scatter_reduce` amax, then a sum of exponentials); no value depends on another sample.
+
+Rule weights (default semantics): one learnable logit per rule, weight = sigmoid(logit),
+initialised from the rule's `w ::` or `default_weight`. A rule instance's value is
+weight × Π group values. Negation is `1 - v`. Every soft-or result is clamped to at most
+1: γ·logsumexp exceeds the maximum by up to γ·ln n, and through a recursive layer such
+excess would compound; the clamp keeps every truth value in [0, 1].
+
+`semantics="nsfr"` reproduces NSFR instead: W of shape (heads × rules) from N(0, 1),
+each row softmaxed over all rules, clause values soft-or'ed over each rule's joint
+substitutions, rows combined by soft-or and `V ← softor(V, r(V))` twice, without NSFR's
+batch-coupled rescale. NSFR's dense (C, G, S, L) tensor pads body positions with TRUE
+and missing substitutions with FALSE rows, and those pads read V[TRUE] and V[FALSE],
+which drift from 1 and 0 after the first step; the sparse form adds the same padding
+terms analytically, so the numbers agree without the dense tensor.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import torch
+from torch import nn
+
+from .grounding import FALSE, TRUE, AtomTable, ground_rule, group_literals
+from .ir import TypedProgram, lower_file
+from .tensorize import LayerBuffers, LayerPlan, plan_layers, tensorize_layer
+from .valuation import ValuationCall, evaluate, plan_valuations
+
+SEMANTICS = ("default", "nsfr")
+NSFR_STEPS = 2
+WEIGHT_EPSILON = 1e-6
+
+
+def segment_softor(values: torch.Tensor, segment: torch.Tensor, count: int, gamma: float):
+    """γ·logsumexp(x/γ) over each segment, per sample: (B, N) → (B, count)."""
+    index = segment.unsqueeze(0).expand(values.shape[0], -1)
+    peak = torch.full(
+        (values.shape[0], count), -math.inf, dtype=values.dtype, device=values.device
+    ).scatter_reduce(1, index, values, reduce="amax", include_self=True)
+    peak = peak.detach()  # the shift cancels out of the value and the gradient
+    scaled = torch.exp((values - peak.gather(1, index)) / gamma)
+    total = torch.zeros_like(peak).scatter_add(1, index, scaled)
+    return peak + gamma * torch.log(total)
+
+
+class _Layer(nn.Module):
+    def __init__(self, buffers: LayerBuffers) -> None:
+        super().__init__()
+        self.repeats = buffers.repeats
+        self.groups = buffers.groups
+        self.single_row_groups = buffers.single_row_groups
+        self.uses_negation = buffers.uses_negation
+        self.rule_indices = buffers.rule_indices
+        for name, array in buffers.arrays().items():
+            self.register_buffer(name, torch.from_numpy(array.copy()), persistent=False)
+
+
+@dataclass(frozen=True)
+class CompileOptions:
+    semantics: str = "default"
+    gamma: float = 0.01
+    recursion_steps: int | None = None
+    default_weight: float = 0.5
+    debug: bool = False
+    seed: int = 0
+
+
+class TensorProgram(nn.Module):
+    """A compiled rule program: observations (B, ...) → atom truth values (B, G)."""
+
+    def __init__(self, program: TypedProgram, options: CompileOptions = CompileOptions()):
+        super().__init__()
+        if options.semantics not in SEMANTICS:
+            raise ValueError(f"semantics must be one of {SEMANTICS}, not {options.semantics!r}")
+        self.program = program
+        self.options = options
+        self.atoms = AtomTable.build(program)
+        self.gamma = options.gamma
+        self.debug = options.debug
+        self.valuations: list[ValuationCall] = plan_valuations(program, self.atoms)
+        for i, call in enumerate(self.valuations):
+            for j, argument in enumerate(call.arguments):
+                self.register_buffer(f"valuation_{i}_{j}", torch.from_numpy(argument.copy()), False)
+        factorise = options.semantics == "default"
+        if factorise:
+            plans = plan_layers(program, options.recursion_steps)
+        else:  # NSFR applies every clause to the same V in each step
+            plans = [LayerPlan(program.rules, 1, False)]
+        self.layers = nn.ModuleList()
+        for plan in plans:
+            ground = [ground_rule(rule, program, self.atoms, factorise) for rule in plan.rules]
+            self.layers.append(_Layer(tensorize_layer(plan, ground, self.atoms)))
+        if options.semantics == "default":
+            initial = [
+                rule.weight if rule.weight is not None else options.default_weight
+                for rule in program.rules
+            ]
+            clipped = torch.tensor(initial, dtype=torch.float64).clamp(
+                WEIGHT_EPSILON, 1 - WEIGHT_EPSILON
+            )
+            self.rule_logits = nn.Parameter(torch.logit(clipped).float())
+        else:
+            self._init_nsfr(options.seed)
+
+    # --- parameters -------------------------------------------------------------------
+
+    @property
+    def rule_weights(self) -> torch.Tensor:
+        """The weight of each rule in [0, 1], in rule-file order (default semantics)."""
+        return torch.sigmoid(self.rule_logits)
+
+    def _init_nsfr(self, seed: int) -> None:
+        heads = list(dict.fromkeys(rule.head.predicate for rule in self.program.rules))
+        self.nsfr_heads = tuple(heads)
+        generator = torch.Generator().manual_seed(seed)
+        self.nsfr_weights = nn.Parameter(
+            torch.randn(len(heads), len(self.program.rules), generator=generator)
+        )
+        substitutions = [
+            math.prod(
+                shape.rows_per_instance for shape in group_literals(rule, self.program, False)
+            )
+            for rule in self.program.rules
+        ]
+        self.register_buffer(
+            "nsfr_substitutions", torch.tensor(substitutions, dtype=torch.float64), False
+        )
+
+    # --- forward ----------------------------------------------------------------------
+
+    def initial_values(self, obs: torch.Tensor) -> torch.Tensor:
+        """V0: FALSE, TRUE, every valuation atom from its function, everything else 0."""
+        dtype = obs.dtype if obs.is_floating_point() else torch.get_default_dtype()
+        batch = obs.shape[0]
+        truth = (0.99, 0.01) if self.options.semantics == "nsfr" else (1.0, 0.0)
+        blocks = [
+            torch.zeros(batch, 1, dtype=dtype, device=obs.device),
+            torch.ones(batch, 1, dtype=dtype, device=obs.device),
+        ]
+        for i, call in enumerate(self.valuations):
+            arguments = tuple(
+                getattr(self, f"valuation_{i}_{j}") for j in range(len(call.arguments))
+            )
+            blocks.append(evaluate(call, obs, arguments, dtype, self.debug, truth))
+        filled = sum(block.shape[1] for block in blocks)
+        blocks.append(torch.zeros(batch, self.atoms.size - filled, dtype=dtype, device=obs.device))
+        return torch.cat(blocks, dim=1)
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        values = self.initial_values(obs)
+        if self.options.semantics == "nsfr":
+            return self._nsfr_forward(values)
+        weights = self.rule_weights.to(values.dtype)
+        for layer in self.layers:
+            for _ in range(layer.repeats):
+                values = self._apply_layer(layer, values, weights)
+        return values
+
+    def _apply_layer(self, layer: _Layer, values: torch.Tensor, weights: torch.Tensor):
+        extended = torch.cat([values, 1 - values], dim=1) if layer.uses_negation else values
+        rows = extended[:, layer.row_atoms].prod(dim=-1)
+        if layer.single_row_groups:
+            groups = rows
+        else:
+            groups = segment_softor(rows, layer.row_group, layer.groups, self.gamma).clamp(max=1)
+        groups = torch.cat([groups, torch.ones_like(groups[:, :1])], dim=1)
+        instances = groups[:, layer.instance_groups].prod(dim=-1) * weights[layer.instance_rule]
+        heads = segment_softor(instances, layer.instance_slot, len(layer.head_atoms), self.gamma)
+        return values.index_copy(1, layer.head_atoms, heads.clamp(max=1))
+
+    def _nsfr_forward(self, values: torch.Tensor) -> torch.Tensor:
+        (layer,) = self.layers
+        gamma = self.gamma
+        mixing = torch.softmax(self.nsfr_weights.to(values.dtype), dim=1)  # (m, C)
+        substitutions = self.nsfr_substitutions.to(values.dtype)  # S_c per clause
+        padded_rows = substitutions.max()  # S of the dense tensor
+        width = layer.row_atoms.shape[1]  # L of the dense tensor
+        missing = torch.log(padded_rows - substitutions[layer.instance_rule])  # -inf when none
+        heads = layer.head_atoms[layer.instance_slot]
+        for _ in range(NSFR_STEPS):
+            extended = torch.cat([values, 1 - values], dim=1) if layer.uses_negation else values
+            rows = extended[:, layer.row_atoms].prod(dim=-1)
+            real = segment_softor(rows, layer.row_group, layer.groups, gamma)
+            real = real[:, layer.instance_groups[:, 0]]  # (B, I): one group per instance
+            false_row = values[:, FALSE] ** width  # a padding row of FALSE atoms
+            clause = gamma * torch.logaddexp(real / gamma, missing + false_row[:, None] / gamma)
+            absent = false_row + gamma * torch.log(padded_rows)  # C_c[g], g not a head of c
+            offsets = mixing[:, layer.instance_rule].unsqueeze(0) * (
+                clause - absent[:, None]
+            ).unsqueeze(1)
+            rows_by_head = absent.view(-1, 1, 1).expand(-1, mixing.shape[0], self.atoms.size)
+            rows_by_head = rows_by_head.index_add(2, heads, offsets)  # (B, m, G)
+            reasoned = gamma * torch.logsumexp(rows_by_head / gamma, dim=1)
+            values = gamma * torch.logaddexp(values / gamma, reasoned / gamma)
+        return values
+
+    # --- reading results --------------------------------------------------------------
+
+    def values_of(self, values: torch.Tensor, predicate: str) -> torch.Tensor:
+        """The (B, K) columns of one predicate's ground atoms."""
+        atoms = self.atoms.atoms_of(predicate)
+        return values[:, atoms.start : atoms.stop]
+
+    def atom_names(self) -> list[str]:
+        return [self.atoms.name(i) for i in range(self.atoms.size)]
+
+
+def compile_program(program: TypedProgram, **options) -> TensorProgram:
+    return TensorProgram(program, CompileOptions(**options))
+
+
+def compile_file(
+    path: str, valuations: Mapping[str, Callable] | None = None, **options
+) -> TensorProgram:
+    """Check, lower and compile a rule file; errors raise `CompileError` with diagnostics."""
+    return compile_program(lower_file(path, valuations), **options)
+
+
+__all__ = ["FALSE", "TRUE", "CompileOptions", "TensorProgram", "compile_file", "segment_softor"]

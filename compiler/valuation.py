@@ -1,0 +1,93 @@
+"""Stage 4, valuation: each valuation function is called once per forward with all of
+its groundings stacked, and (in debug mode) its result is checked."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from .grounding import AtomTable
+from .ir import Predicate, TypedProgram
+
+
+class ValuationError(ValueError):
+    """A valuation function returned something unusable; the message says what and where."""
+
+
+@dataclass(frozen=True)
+class ValuationCall:
+    predicate: Predicate
+    function: Callable
+    arguments: tuple[np.ndarray, ...]  # constant indices per argument, one per grounding
+    groundings: int
+    location: str
+
+    def describe(self) -> str:
+        name = getattr(self.function, "__qualname__", repr(self.function))
+        module = getattr(self.function, "__module__", "?")
+        return (
+            f"valuation `{self.predicate.indicator}` ({module}:{name}), declared at {self.location}"
+        )
+
+
+def plan_valuations(program: TypedProgram, atoms: AtomTable) -> list[ValuationCall]:
+    calls = []
+    for predicate in program.of_kind("valuation"):
+        shape = atoms.shapes[predicate.name]
+        count = atoms.count(predicate.name)
+        grid = np.indices(shape, dtype=np.int64).reshape(len(shape), -1) if shape else ()
+        span = predicate.span
+        location = f"{program.source.name}:{span.line}:{span.column}"
+        calls.append(
+            ValuationCall(
+                predicate, program.functions[predicate.name], tuple(grid), count, location
+            )
+        )
+    return calls
+
+
+def evaluate(
+    call: ValuationCall,
+    obs: torch.Tensor,
+    arguments: tuple[torch.Tensor, ...],
+    dtype: torch.dtype,
+    debug: bool,
+    boolean_truth: tuple[float, float],
+) -> torch.Tensor:
+    """The (B, K) truth values of one valuation predicate's K groundings."""
+    batch = obs.shape[0]
+    result = call.function(obs, *arguments)
+    if not isinstance(result, torch.Tensor):
+        raise ValuationError(f"{call.describe()} returned {type(result).__name__}, not a tensor")
+    if result.dtype == torch.bool:
+        high, low = boolean_truth
+        result = torch.where(result, high, low)
+    if result.shape == (batch,) and call.groundings == 1:
+        result = result.unsqueeze(1)
+    if result.shape != (batch, call.groundings):
+        expected = f"({batch}, {call.groundings})" + (
+            f" or ({batch},)" if call.groundings == 1 else ""
+        )
+        raise ValuationError(
+            f"{call.describe()} returned shape {tuple(result.shape)}, expected {expected}: "
+            "one value per batch element and grounding"
+        )
+    result = result.to(dtype)
+    if debug:
+        _check_values(call, result)
+    return result
+
+
+def _check_values(call: ValuationCall, values: torch.Tensor) -> None:
+    if torch.isnan(values).any():
+        rows = torch.isnan(values).any(dim=1).nonzero().flatten()[:5].tolist()
+        raise ValuationError(f"{call.describe()} returned NaN (batch rows {rows})")
+    low, high = values.min().item(), values.max().item()
+    if low < 0.0 or high > 1.0:
+        raise ValuationError(
+            f"{call.describe()} returned values in [{low:g}, {high:g}], outside [0, 1]; "
+            "truth values must be probabilities"
+        )

@@ -1,0 +1,176 @@
+"""Soft semantics against a direct reference, gradients, batch independence, NSFR mode,
+and metamorphic laws on crisp inputs."""
+
+from __future__ import annotations
+
+import re
+
+import torch
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from nudge_dsl.compiler.ir import lower
+from nudge_dsl.compiler.reasoner import CompileOptions, TensorProgram
+from random_programs import RandomProgram, random_programs
+from reference import nsfr_values, soft_values
+
+SETTINGS = settings(max_examples=150, deadline=None, suppress_health_check=list(HealthCheck))
+
+
+def compiled(program: RandomProgram, text: str | None = None, **options) -> TensorProgram:
+    checked = program.check(text)
+    assert checked.ok, [d.render() for d in checked.errors]
+    return TensorProgram(lower(checked), CompileOptions(**options))
+
+
+def soft_inputs(program: RandomProgram, rng, batch: int = 2) -> torch.Tensor:
+    columns = len(program.valuation_atoms())
+    return torch.tensor([[rng.uniform(0.05, 0.95) for _ in range(columns)] for _ in range(batch)])
+
+
+def by_name(model: TensorProgram, values: torch.Tensor) -> dict[str, torch.Tensor]:
+    return {name: values[:, i] for i, name in enumerate(model.atom_names())}
+
+
+@SETTINGS
+@given(random_programs(allow_recursion=False, weights=True), st.randoms(use_true_random=False))
+def test_soft_forward_matches_the_direct_reference(program: RandomProgram, rng) -> None:
+    model = compiled(program)
+    obs = soft_inputs(program, rng).double()
+    values = by_name(model, model(obs))
+    weights = model.rule_weights.double().tolist()
+    for b in range(obs.shape[0]):
+        valuation = dict(zip(program.valuation_atoms(), obs[b].tolist(), strict=True))
+        expected = soft_values(program.check(), valuation, weights, model.gamma)
+        for name, value in expected.items():
+            assert abs(values[name][b].item() - value) < 1e-6, (program.text, name)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=list(HealthCheck))
+@given(random_programs(allow_recursion=False, weights=True), st.randoms(use_true_random=False))
+def test_gradcheck_in_float64(program: RandomProgram, rng) -> None:
+    model = compiled(program).double()
+    obs = soft_inputs(program, rng).double().requires_grad_()
+    logits = model.rule_logits.detach().clone().requires_grad_()
+
+    def forward(obs: torch.Tensor, logits: torch.Tensor) -> torch.Tensor:
+        return torch.func.functional_call(model, {"rule_logits": logits}, (obs,))
+
+    assert torch.autograd.gradcheck(forward, (obs, logits), eps=1e-6, atol=1e-5)
+
+
+@SETTINGS
+@given(random_programs(), st.randoms(use_true_random=False))
+def test_a_sample_does_not_depend_on_the_rest_of_the_batch(program, rng) -> None:
+    model = compiled(program, semantics="default")
+    obs = soft_inputs(program, rng, batch=5)
+    together = model(obs)
+    alone = torch.cat([model(obs[i : i + 1]) for i in range(5)])
+    assert torch.allclose(together, alone, atol=1e-6)
+    order = torch.tensor([4, 2, 0, 1, 3])
+    assert torch.allclose(model(obs[order]), together[order], atol=1e-6)
+
+
+@SETTINGS
+@given(
+    random_programs(allow_negation=False, allow_recursion=False, weights=True),
+    st.randoms(use_true_random=False),
+)
+def test_nsfr_semantics_matches_its_dense_formulas(program: RandomProgram, rng) -> None:
+    model = compiled(program, semantics="nsfr", seed=rng.randrange(1000)).double()
+    obs = soft_inputs(program, rng, batch=3).double()
+    columns = dict(zip(program.valuation_atoms(), obs.T, strict=True))
+    expected = nsfr_values(
+        program.check(), columns, model.nsfr_weights.detach(), model.atom_names(), model.gamma
+    )
+    assert torch.allclose(model(obs), expected, atol=1e-6)
+
+
+def test_nsfr_batch_independence_without_rescale() -> None:
+    text = ":- type t = [a, b].\n:- valuation v(t).\n1.0 :: d(X) :- v(X).\nd(X) :- v(X), v(_).\n"
+    program = RandomProgram(text, {"t": ("a", "b")}, {"v": ("t",)}, {"d": ("t",)})
+    model = compiled(program, semantics="nsfr")
+    obs = torch.tensor([[1.0, 1.0], [0.1, 0.2]])
+    assert torch.allclose(model(obs)[1:], model(obs[1:]), atol=1e-7)
+    assert model(obs).max() > 1  # no batch-wide division by the maximum
+
+
+# --- metamorphic laws on crisp inputs ----------------------------------------------------
+
+
+def crisp(program: RandomProgram, rng, batch: int = 3) -> torch.Tensor:
+    columns = len(program.valuation_atoms())
+    return torch.tensor(
+        [[rng.random() < 0.5 for _ in range(columns)] for _ in range(batch)]
+    ).float()
+
+
+def truth(program: RandomProgram, text: str, obs: torch.Tensor) -> dict[str, list[bool]]:
+    model = compiled(program, text, default_weight=1.0)
+    values = model(obs)
+    return {name: (values[:, i] > 0.5).tolist() for i, name in enumerate(model.atom_names())}
+
+
+def rules_of(text: str) -> tuple[list[str], list[str]]:
+    lines = text.strip().splitlines()
+    return [line for line in lines if line.startswith(":-")], [
+        line for line in lines if not line.startswith(":-")
+    ]
+
+
+def body_literals(rule: str) -> tuple[str, list[str]]:
+    head, body = rule.rstrip(".").split(" :- ")
+    return head, re.findall(r"(?:not )?\w+(?:\([^)]*\))?", body)
+
+
+@SETTINGS
+@given(random_programs(), st.randoms(use_true_random=False))
+def test_renaming_variables(program: RandomProgram, rng) -> None:
+    renamed = re.sub(r"\bT(\d)(\d)\b", r"Renamed_\2_\1", program.text)
+    obs = crisp(program, rng)
+    assert truth(program, renamed, obs) == truth(program, program.text, obs)
+
+
+@SETTINGS
+@given(random_programs(), st.randoms(use_true_random=False))
+def test_reordering_rules_and_body_atoms(program: RandomProgram, rng) -> None:
+    declarations, rules = rules_of(program.text)
+    rng.shuffle(rules)
+    shuffled = []
+    for rule in rules:
+        head, literals = body_literals(rule)
+        rng.shuffle(literals)
+        shuffled.append(f"{head} :- {', '.join(literals)}.")
+    text = "\n".join(declarations + shuffled) + "\n"
+    obs = crisp(program, rng)
+    assert truth(program, text, obs) == truth(program, program.text, obs)
+
+
+@SETTINGS
+@given(random_programs(), st.randoms(use_true_random=False))
+def test_duplicating_a_body_atom(program: RandomProgram, rng) -> None:
+    declarations, rules = rules_of(program.text)
+    index = rng.randrange(len(rules))
+    head, literals = body_literals(rules[index])
+    literals.append(rng.choice(literals))
+    rules[index] = f"{head} :- {', '.join(literals)}."
+    obs = crisp(program, rng)
+    text = "\n".join(declarations + rules) + "\n"
+    assert truth(program, text, obs) == truth(program, program.text, obs)
+
+
+@SETTINGS
+@given(random_programs(), st.randoms(use_true_random=False))
+def test_splitting_a_type_into_two(program: RandomProgram, rng) -> None:
+    """A type's constants split over two types, predicates and rules specialised per part."""
+    from splitting import split_type
+
+    split = split_type(program, rng)
+    if split is None:
+        return
+    obs = crisp(program, rng)
+    original = truth(program, program.text, obs)
+    specialised = truth(split.program, split.program.text, split.observation(obs))
+    for name, value in specialised.items():
+        if name in split.renaming:
+            assert value == original[split.renaming[name]], (program.text, split.program.text)
