@@ -3,14 +3,18 @@
 from __future__ import annotations
 
 import sys
+import time
 from enum import Enum
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
-from nudge_dsl import __version__
+from nudge_dsl import __version__, compiler
 from nudge_dsl.checks import check_files
+from nudge_dsl.compiler.cost import check_budget
+from nudge_dsl.compiler.cost import render as render_cost
+from nudge_dsl.compiler.reasoner import compiled_summary
 from nudge_dsl.diagnostics import render_json, render_text
 from nudge_dsl.environments import find_environment
 from nudge_dsl.formatter import format_source
@@ -153,6 +157,57 @@ def import_nudge_command(
         output.write_text(result.text, encoding="utf-8")
         typer.echo(f"wrote {output}", err=True)
     raise typer.Exit(1 if result.diagnostics else 0)
+
+
+class Semantics(str, Enum):
+    default = "default"
+    nsfr = "nsfr"
+
+
+@app.command("compile", epilog="Example: nudge compile rules/meetingroom.pl --stats")
+def compile_command(
+    file: Annotated[
+        Path, typer.Argument(exists=True, dir_okay=False, readable=True, help="A rule file.")
+    ],
+    stats: Annotated[
+        bool, typer.Option("--stats", help="Print the cost report (counted before compiling).")
+    ] = False,
+    max_memory: Annotated[
+        str | None,
+        typer.Option(help="Refuse a program estimated above this, e.g. `2GiB`."),
+    ] = None,
+    batch_size: Annotated[int, typer.Option(min=1, help="Batch size for the estimate.")] = 1024,
+    semantics: Annotated[Semantics, typer.Option(help="`default`, or NSFR's numbers.")] = (
+        Semantics.default
+    ),
+) -> None:
+    """Compile a rule file into its sparse tensor program and report what it costs.
+
+    Exit status: 0 when it compiles within budget, 1 otherwise, 2 for a usage error.
+    """
+    budget = None
+    if max_memory is not None:
+        try:
+            budget = compiler.parse_size(max_memory)
+        except ValueError as error:
+            raise typer.BadParameter(str(error), param_hint="--max-memory") from None
+    try:
+        program = compiler.lower_file(str(file))
+        report = compiler.estimate(program, semantics.value)
+        if stats:
+            typer.echo(render_cost(report, batch_size))
+        if budget is not None:
+            check_budget(report, budget, batch_size)
+        start = time.perf_counter()
+        compiled = compiler.compile_program(program, semantics=semantics.value)
+    except compiler.CompileError as error:
+        typer.echo(render_text(list(error.diagnostics), 1))
+        raise typer.Exit(1) from None
+    except compiler.MemoryBudgetError as error:
+        typer.echo(str(error))
+        raise typer.Exit(1) from None
+    elapsed = (time.perf_counter() - start) * 1000
+    typer.echo(compiled_summary(compiled, file, elapsed))
 
 
 def main() -> None:

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import torch
 from torch import nn
 
+from .cost import check_budget, estimate, format_bytes
 from .grounding import FALSE, TRUE, AtomTable, ground_rule, group_literals
 from .ir import TypedProgram, lower_file
 from .tensorize import LayerBuffers, LayerPlan, plan_layers, tensorize_layer
@@ -219,10 +220,35 @@ def compile_program(program: TypedProgram, **options) -> TensorProgram:
 
 
 def compile_file(
-    path: str, valuations: Mapping[str, Callable] | None = None, **options
+    path: str,
+    valuations: Mapping[str, Callable] | None = None,
+    max_memory: int | None = None,
+    batch_size: int = 1024,
+    **options,
 ) -> TensorProgram:
-    """Check, lower and compile a rule file; errors raise `CompileError` with diagnostics."""
-    return compile_program(lower_file(path, valuations), **options)
+    """Check, lower and compile a rule file.
+
+    Errors in the file raise `CompileError` with its diagnostics; with `max_memory`, a
+    program estimated to need more at `batch_size` raises `MemoryBudgetError` before
+    anything is grounded.
+    """
+    program = lower_file(path, valuations)
+    if max_memory is not None:
+        semantics = options.get("semantics", "default")
+        report = estimate(program, semantics, options.get("recursion_steps"))
+        check_budget(report, max_memory, batch_size)
+    return compile_program(program, **options)
+
+
+def compiled_summary(program: TensorProgram, path, milliseconds: float) -> str:
+    layers = program.layers
+    instances = sum(len(layer.instance_rule) for layer in layers)
+    index = sum(b.numel() * b.element_size() for b in program.buffers())
+    return (
+        f"compiled {path}: {program.atoms.size:,} atoms, {len(program.program.rules)} rules, "
+        f"{instances:,} ground instances in {len(layers)} layer{'s' if len(layers) != 1 else ''}, "
+        f"{format_bytes(index)} of index buffers, {milliseconds:.1f} ms"
+    )
 
 
 __all__ = ["FALSE", "TRUE", "CompileOptions", "TensorProgram", "compile_file", "segment_softor"]

@@ -122,3 +122,24 @@ def test_console_script_is_installed() -> None:
     )
     assert completed.returncode == 1 and "Traceback" not in completed.stderr
     assert "4 errors" in completed.stdout
+
+
+def test_compile_prints_the_cost_report_then_compiles() -> None:
+    result = run("compile", ROOT / "rules" / "meetingroom.pl", "--stats")
+    assert result.exit_code == 0
+    assert result.output.startswith("cost of ")
+    assert "activations:" in result.output
+    assert result.output.splitlines()[-1].startswith("compiled ")
+
+
+def test_compile_refuses_a_program_over_budget() -> None:
+    result = run("compile", ROOT / "rules" / "meetingroom.pl", "--max-memory", "1KiB")
+    assert result.exit_code == 1
+    assert "over the budget of 1.0 KiB" in result.output
+    assert "meetingroom.pl:23:1: to_target(X) :- on_target_floor(X)." in result.output
+    assert run("compile", ROOT / "rules" / "meetingroom.pl", "--max-memory", "lots").exit_code == 2
+
+
+def test_compile_reports_diagnostics_for_a_bad_file() -> None:
+    result = run("compile", FOUR)
+    assert result.exit_code == 1 and "4 errors" in result.output

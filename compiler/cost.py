@@ -1,0 +1,187 @@
+"""Stage 7, the cost report: what a program will cost, counted before anything is allocated.
+
+Counts come from the typed IR by arithmetic over domain sizes, layer by layer as
+`tensorize` will lay them out: index bytes are exact (up to shared head atoms), and
+activation floats approximate what autograd keeps per batch element in a forward.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+from .grounding import AtomTable, group_literals, head_assignments
+from .ir import Rule, TypedProgram
+from .tensorize import LayerPlan, plan_layers
+
+INDEX_BYTES = 8  # int64
+FLOAT_BYTES = 4  # float32
+_UNITS = {"": 1, "k": 2**10, "m": 2**20, "g": 2**30, "t": 2**40}
+
+
+class MemoryBudgetError(ValueError):
+    """The program would need more memory than `--max-memory` allows."""
+
+
+@dataclass(frozen=True)
+class RuleCost:
+    rule: Rule
+    instances: int
+    rows: int
+    index_bytes: int
+    activation_floats: int
+
+
+@dataclass(frozen=True)
+class CostReport:
+    source: str
+    semantics: str
+    atoms: int
+    valuation_atoms: int
+    layers: int
+    rules: tuple[RuleCost, ...]
+    index_bytes: int
+    activation_bytes: int  # per batch element
+
+    def total_bytes(self, batch_size: int) -> int:
+        return self.index_bytes + batch_size * self.activation_bytes
+
+    def most_expensive(self, count: int = 3) -> list[RuleCost]:
+        key = lambda cost: cost.index_bytes + cost.activation_floats * FLOAT_BYTES  # noqa: E731
+        return sorted(self.rules, key=key, reverse=True)[:count]
+
+
+def estimate(program: TypedProgram, semantics: str = "default", recursion_steps=None) -> CostReport:
+    atoms = AtomTable.build(program)
+    factorise = semantics == "default"
+    plans = (
+        plan_layers(program, recursion_steps) if factorise else [LayerPlan(program.rules, 1, False)]
+    )
+    costs: list[RuleCost] = []
+    activation = atoms.size + sum(atoms.count(p.name) for p in program.of_kind("valuation"))
+    index = sum(atoms.count(p.name) * p.arity * INDEX_BYTES for p in program.of_kind("valuation"))
+    for plan in plans:
+        shapes = {rule.index: group_literals(rule, program, factorise) for rule in plan.rules}
+        width = max((len(g.literals) for s in shapes.values() for g in s), default=1) or 1
+        depth = max((len(s) for s in shapes.values()), default=1) or 1
+        negation = any(lit.negated for rule in plan.rules for lit in rule.body)
+        single_row = all(g.rows_per_instance == 1 for s in shapes.values() for g in s)
+        layer_floats = (2 * atoms.size if negation else 0) + atoms.size
+        for rule in plan.rules:
+            instances = head_assignments(rule, program)
+            groups = instances * len(shapes[rule.index])
+            rows = sum(instances * g.rows_per_instance for g in shapes[rule.index])
+            rule_index = rows * (width + 1) + instances * (depth + 3)
+            floats = rows * (width + 1) + instances * (depth + 6) + groups
+            if not single_row:
+                floats += 2 * rows + 4 * groups
+            costs.append(
+                RuleCost(rule, instances, rows, rule_index * INDEX_BYTES, floats * plan.repeats)
+            )
+            index += rule_index * INDEX_BYTES
+            activation += floats * plan.repeats
+        activation += layer_floats * plan.repeats
+    costs.sort(key=lambda cost: cost.rule.index)
+    return CostReport(
+        program.source.name,
+        semantics,
+        atoms.size,
+        sum(atoms.count(p.name) for p in program.of_kind("valuation")),
+        len(plans),
+        tuple(costs),
+        index,
+        activation * FLOAT_BYTES,
+    )
+
+
+def check_budget(report: CostReport, max_memory: int, batch_size: int) -> None:
+    """Refuse a program whose estimated memory exceeds `max_memory` bytes."""
+    needed = report.total_bytes(batch_size)
+    if needed <= max_memory:
+        return
+    lines = [
+        f"{report.source}: the compiled program needs about {format_bytes(needed)} at batch "
+        f"size {batch_size}, over the budget of {format_bytes(max_memory)}. "
+        "The most expensive rules:"
+    ]
+    for cost in report.most_expensive():
+        span = cost.rule.span
+        share = cost.index_bytes + batch_size * cost.activation_floats * FLOAT_BYTES
+        lines.append(
+            f"  {report.source}:{span.line}:{span.column}: {cost.rule.text}  "
+            f"({cost.rows:,} row{'s' if cost.rows != 1 else ''}, {format_bytes(share)})"
+        )
+    lines.append(
+        "Shrink the types these rules range over, replace a body-only variable by a "
+        "constant, or split a join into separate rules; or raise --max-memory."
+    )
+    raise MemoryBudgetError("\n".join(lines))
+
+
+def parse_size(text: str) -> int:
+    """Bytes in `512MB`, `2GiB`, `1.5G` or `1000000` (K, M, G and T are powers of 1024)."""
+    match = re.fullmatch(r"\s*(\d+(?:\.\d+)?)\s*([kmgt]?)(i?b)?\s*", text, re.IGNORECASE)
+    if match is None:
+        raise ValueError(f"`{text}` is not a size; write e.g. `512MB` or `2GiB`")
+    return int(float(match.group(1)) * _UNITS[match.group(2).lower()])
+
+
+def format_bytes(count: float) -> str:
+    for unit in ("B", "KiB", "MiB", "GiB", "TiB"):
+        if count < 1024 or unit == "TiB":
+            return f"{count:.0f} {unit}" if unit == "B" else f"{count:.1f} {unit}"
+        count /= 1024
+    raise AssertionError
+
+
+def render(report: CostReport, batch_size: int) -> str:
+    """The cost report as fixed-width text."""
+    width = min(max((len(c.rule.text) for c in report.rules), default=10), 56)
+    columns = ("line", 5), ("instances", 9), ("rows", 9), ("index", 10), ("floats/sample", 13)
+    header = f"{'rule':<{width}}" + "".join(f"  {name:>{size}}" for name, size in columns)
+    lines = [
+        f"cost of {report.source} ({report.semantics} semantics), before compiling",
+        f"atoms: {report.atoms:,} ({report.valuation_atoms:,} from valuations), "
+        f"layers: {report.layers}, rules: {len(report.rules)}",
+        "",
+        header,
+        "-" * len(header),
+    ]
+    for cost in report.rules:
+        text = (
+            cost.rule.text if len(cost.rule.text) <= width else cost.rule.text[: width - 3] + "..."
+        )
+        lines.append(
+            f"{text:<{width}}  {cost.rule.span.line:>5}  {cost.instances:>9,}  {cost.rows:>9,}  "
+            f"{format_bytes(cost.index_bytes):>10}  {cost.activation_floats:>13,}"
+        )
+    total_rows = sum(c.rows for c in report.rules)
+    total_instances = sum(c.instances for c in report.rules)
+    lines += [
+        "-" * len(header),
+        f"{'total':<{width}}  {'':>5}  {total_instances:>9,}  {total_rows:>9,}  "
+        f"{format_bytes(report.index_bytes):>10}  {report.activation_bytes // FLOAT_BYTES:>13,}",
+        "",
+        f"index memory: {format_bytes(report.index_bytes)}",
+        f"activations:  {format_bytes(report.activation_bytes)} per batch element, "
+        f"{format_bytes(report.activation_bytes * batch_size)} at batch size {batch_size}",
+        f"estimated total at batch size {batch_size}: "
+        f"{format_bytes(report.total_bytes(batch_size))}",
+    ]
+    return "\n".join(lines)
+
+
+def dense_nsfr_bytes(program: TypedProgram, batch_size: int) -> tuple[int, int]:
+    """Index and activation bytes of NSFR's dense (C, G, S, L) encoding, for comparison."""
+    atoms = AtomTable.build(program)
+    substitutions = max(
+        (
+            math.prod(g.rows_per_instance for g in group_literals(rule, program, False))
+            for rule in program.rules
+        ),
+        default=1,
+    )
+    length = max((max(len(rule.body), 1) for rule in program.rules), default=1)
+    entries = len(program.rules) * atoms.size * substitutions * length
+    return entries * INDEX_BYTES, batch_size * entries * FLOAT_BYTES
