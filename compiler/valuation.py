@@ -28,9 +28,7 @@ class ValuationCall:
     def describe(self) -> str:
         name = getattr(self.function, "__qualname__", repr(self.function))
         module = getattr(self.function, "__module__", "?")
-        return (
-            f"valuation `{self.predicate.indicator}` ({module}:{name}), declared at {self.location}"
-        )
+        return f"{self.location}: valuation `{self.predicate.indicator}` ({module}:{name})"
 
 
 def plan_valuations(program: TypedProgram, atoms: AtomTable) -> list[ValuationCall]:

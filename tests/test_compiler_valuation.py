@@ -34,15 +34,14 @@ def test_each_valuation_is_called_once_with_all_groundings_stacked() -> None:
     [
         (lambda obs, e: obs[:, 0], "returned shape (2,), expected (2, 3)"),
         (lambda obs, e: obs[:, e] * float("nan"), "returned NaN (batch rows [0, 1])"),
-        (lambda obs, e: obs[:, e] + 1, "returned values in [1, 2], outside [0, 1]"),
+        (lambda obs, e: obs[:, e] * 0 + torch.tensor([1.0, 1.5, 2.0]), "values in [1, 2], outside"),
         (lambda obs, e: [0.5], "returned list, not a tensor"),
     ],
 )
 def test_debug_mode_names_the_predicate_and_its_declaration(result, message) -> None:
     with pytest.raises(ValuationError) as raised:
         program(result)(torch.rand(2, 3))
-    assert "valuation `near/1`" in str(raised.value)
-    assert "declared at world.pl:2:14" in str(raised.value)
+    assert str(raised.value).startswith("world.pl:2:14: valuation `near/1` (")
     assert message in str(raised.value)
 
 
