@@ -51,7 +51,8 @@ def test_compiled_buffers_match_the_snapshot(path: Path, semantics: str) -> None
 @pytest.mark.parametrize("path", SHIPPED_RULES, ids=lambda p: p.stem)
 def test_cost_report_matches_the_snapshot(path: Path) -> None:
     golden = GOLDEN / f"{path.stem}.cost.txt"
-    actual = render(estimate(lower_file(str(path))), 1024) + "\n"
+    rendered = render(estimate(lower_file(str(path))), 1024) + "\n"
+    actual = rendered.replace(str(path), f"rules/{path.name}")  # the same on every checkout
     if os.environ.get("NUDGE_BLESS"):
         golden.write_text(actual)
     assert actual == golden.read_text()
