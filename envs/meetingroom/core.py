@@ -62,6 +62,7 @@ class MeetingRoomBatch:
         shape = (count, config.n_buildings, config.n_floors)
         self.padded = np.ones((*shape, height + 2 * VIEW_RADIUS, width + 2 * VIEW_RADIUS), bool)
         self._rows = np.arange(count)
+        self._window = (_DY * self.padded.shape[-1] + _DX)[None, :]  # offsets within a floor
 
     # --- worlds -----------------------------------------------------------------------
 
@@ -125,25 +126,24 @@ class MeetingRoomBatch:
     # --- observing and stepping ---------------------------------------------------------
 
     def observe(self) -> np.ndarray:
-        w = self.worlds
-        b, f, x, y = self.position.T
-        rows = self._rows
-        target = w.target - self.position
-        elevator = w.elevator[rows, b] - self.position[:, 2:]
-        entrance = w.entrance[rows, b] - self.position[:, 2:]
-        view = self.padded[
-            rows[:, None], b[:, None], f[:, None], y[:, None] + _DY, x[:, None] + _DX
-        ]
-        return np.concatenate(
-            [target, elevator, entrance, f[:, None], view], axis=1, dtype=np.float32
-        )
+        w, rows, position = self.worlds, self._rows, self.position
+        b, f, x, y = position.T
+        out = np.empty((self.count, 9 + _VIEW**2), np.float32)
+        out[:, 0:4] = w.target - position
+        out[:, 4:6] = w.elevator[rows, b] - position[:, 2:]
+        out[:, 6:8] = w.entrance[rows, b] - position[:, 2:]
+        out[:, 8] = f
+        _, buildings, floors, rows_padded, cols_padded = self.padded.shape
+        corner = ((rows * buildings + b) * floors + f) * rows_padded + y
+        corner = corner * cols_padded + x  # the view's top-left cell, in the flat array
+        out[:, 9:] = np.take(self.padded.reshape(-1), corner[:, None] + self._window)
+        return out
 
-    def step(self, actions: np.ndarray, active: np.ndarray) -> tuple[np.ndarray, ...]:
-        """Advance the `active` rows; returns reward, terminated, truncated, success."""
+    def transition(self, position: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """Where each environment's action leads from `position` (n, 4), without moving it."""
         config, w, rows = self.config, self.worlds, self._rows
         height, width = config.floor_shape
-        before = self.position.copy()
-        b, f, x, y = before.T
+        b, f, x, y = position.T
         nx = np.clip(x + MOVE_X[actions], 0, width - 1)
         ny = np.clip(y + MOVE_Y[actions], 0, height - 1)
         moved_off_map = (x + MOVE_X[actions] != nx) | (y + MOVE_Y[actions] != ny)
@@ -157,7 +157,23 @@ class MeetingRoomBatch:
         nb = np.where(hop, (b + direction) % config.n_buildings, b)
         nx = np.where(hop, w.entrance[rows, nb, 0], nx)
         ny = np.where(hop, w.entrance[rows, nb, 1], ny)
-        after = np.stack([nb, nf, nx, ny], axis=1)
+        return np.stack([nb, nf, nx, ny], axis=1)
+
+    def shortest_path_actions(self) -> np.ndarray:
+        """For each environment, an action that lowers the distance to the goal most."""
+        rows = self._rows
+        distances = []
+        for action in range(6):
+            b, f, x, y = self.transition(self.position, np.full(self.count, action)).T
+            distances.append(self.worlds.distance[rows, b, f, y, x])
+        return np.argmin(np.stack(distances, axis=1), axis=1)
+
+    def step(self, actions: np.ndarray, active: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Advance the `active` rows; returns reward, terminated, truncated, success."""
+        config, w, rows = self.config, self.worlds, self._rows
+        before = self.position.copy()
+        b, f, x, y = before.T
+        after = self.transition(before, actions)
         after = np.where(active[:, None], after, before)
         self.position = after
         self.steps += active

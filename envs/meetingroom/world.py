@@ -94,7 +94,7 @@ def draw_plans(config: Config, uniforms: np.ndarray) -> np.ndarray:
 
 def _pick(u: np.ndarray, low, high) -> np.ndarray:
     """An integer uniformly in [low, high] from a uniform in [0, 1)."""
-    return (low + np.floor(u * (np.asarray(high) - low + 1))).astype(np.int64)
+    return (low + np.floor(u * (np.asarray(high) - low + 1))).astype(np.int16)
 
 
 def fixed_plans(config: Config, uniforms: np.ndarray) -> np.ndarray:
@@ -116,20 +116,20 @@ def memberships(plans: np.ndarray, shape: tuple[int, int]) -> tuple[np.ndarray, 
     """Per cell (…, H, W): the ring rooms it belongs to (two for a doorway), -1 for walls."""
     height, width = shape
     v, h0, h1 = (plans[..., i, None, None] for i in range(3))
-    y = np.arange(height)[:, None]
-    x = np.arange(width)[None, :]
+    y = np.arange(height, dtype=np.int16)[:, None]
+    x = np.arange(width, dtype=np.int16)[None, :]
     inside = (x >= 1) & (x <= width - 2) & (y >= 1) & (y <= height - 2)
-    room = np.full(np.broadcast_shapes(v.shape, (height, width)), -1, np.int64)
-    room = np.where(inside & (x < v) & (y < h0), 0, room)
-    room = np.where(inside & (x > v) & (y < h1), 1, room)
-    room = np.where(inside & (x > v) & (y > h1), 2, room)
-    room = np.where(inside & (x < v) & (y > h0), 3, room)
+    room = np.full(np.broadcast_shapes(v.shape, (height, width)), -1, np.int8)
+    room[inside & (x < v) & (y < h0)] = 0
+    room[inside & (x > v) & (y < h1)] = 1
+    room[inside & (x > v) & (y > h1)] = 2
+    room[inside & (x < v) & (y > h0)] = 3
     first, second = room.copy(), room.copy()
     door = doors(plans)
     for j in range(4):
         at = (x == door[..., j, 0, None, None]) & (y == door[..., j, 1, None, None])
-        first = np.where(at, j, first)
-        second = np.where(at, (j + 1) % 4, second)
+        first[at] = j
+        second[at] = (j + 1) % 4
     return first, second
 
 
@@ -139,53 +139,42 @@ def floor_distances(
     source: np.ndarray,
     source_member: tuple[np.ndarray, np.ndarray],
 ) -> np.ndarray:
-    """Shortest within-floor distances (…, H, W) from `source` (…, 2) to every cell."""
+    """Shortest within-floor distances (…, H, W) from `source` (…, 2) to every cell.
+
+    The source reaches each door by Manhattan distance if the door borders its room, and
+    otherwise around the ring of doors; a cell is reached directly if it shares a room
+    with the source, else through the cheaper door of its own room(s).
+    """
     height, width = member[0].shape[-2:]
     door = doors(plans)  # (…, 4, 2)
-    sx, sy = source[..., 0], source[..., 1]
-    y = np.arange(height)[:, None]
-    x = np.arange(width)[None, :]
-    direct = np.abs(x - sx[..., None, None]) + np.abs(y - sy[..., None, None])
-    to_door = np.abs(door[..., 0] - sx[..., None]) + np.abs(door[..., 1] - sy[..., None])
+    sa, sb = source_member
+    ring = np.arange(4, dtype=np.int8)
+
+    def borders(room: np.ndarray) -> np.ndarray:  # door j joins rooms j and j + 1
+        return (ring == room) | ((ring + 1) % 4 == room)
+
+    borders_source = borders(sa[..., None]) | borders(sb[..., None])
+    sx, sy = source[..., 0, None], source[..., 1, None]
+    to_door = np.abs(door[..., 0] - sx) + np.abs(door[..., 1] - sy)
+    to_door = np.where(borders_source & (sa[..., None] >= 0), to_door, UNREACHABLE)
+    hop = np.abs(door - np.roll(door, -1, axis=-2)).sum(-1)  # door j → door j + 1
+    for _ in range(2):  # two rounds settle a ring of four
+        forward = np.roll(to_door + hop, 1, axis=-1)
+        backward = np.roll(to_door, -1, axis=-1) + hop
+        to_door = np.minimum(to_door, np.minimum(forward, backward))
+    y = np.arange(height, dtype=np.int16)[:, None]
+    x = np.arange(width, dtype=np.int16)[None, :]
+    rooms = ring[:, None, None]
+    ca, cb = member[0][..., None, :, :], member[1][..., None, :, :]  # (…, 1, H, W)
+    borders_cell = (ca == rooms) | (ca == (rooms + 1) % 4) | (cb == rooms) | (cb == (rooms + 1) % 4)
     from_door = np.abs(door[..., 0, None, None] - x) + np.abs(door[..., 1, None, None] - y)
-    hops = np.abs(door - np.roll(door, -1, axis=-2)).sum(-1)  # door j → door j + 1
-    prefix = np.concatenate(
-        [np.zeros((*hops.shape[:-1], 1), np.int64), np.cumsum(np.tile(hops, 2), -1)], -1
-    )
-    best = np.full(direct.shape, UNREACHABLE, np.int64)
-    for ms in source_member:
-        ms_cells = ms[..., None, None]
-        for mc in member:
-            k = (mc - ms_cells) % 4
-            clockwise = (
-                _take(to_door, np.broadcast_to(ms_cells, mc.shape))
-                + _take(prefix, ms_cells + k - 1)
-                - _take(prefix, np.broadcast_to(ms_cells, mc.shape))
-                + _take_cells(from_door, (mc - 1) % 4)
-            )
-            counter = (
-                _take(to_door, np.broadcast_to((ms_cells - 1) % 4, mc.shape))
-                + _take(prefix, mc % 4 + 3 - k)
-                - _take(prefix, mc % 4)
-                + _take_cells(from_door, mc % 4)
-            )
-            through = np.minimum(clockwise, counter)
-            value = np.where(k == 0, direct, through)
-            valid = (mc >= 0) & (ms_cells >= 0)
-            best = np.where(valid, np.minimum(best, value), best)
-    return best
-
-
-def _take(table: np.ndarray, index: np.ndarray) -> np.ndarray:
-    """table (…, K) indexed per cell by index (…, H, W) → (…, H, W)."""
-    flat = index.reshape((*index.shape[:-2], -1))
-    picked = np.take_along_axis(table, np.clip(flat, 0, table.shape[-1] - 1), axis=-1)
-    return picked.reshape(index.shape)
-
-
-def _take_cells(table: np.ndarray, index: np.ndarray) -> np.ndarray:
-    """table (…, 4, H, W) indexed per cell by index (…, H, W) → (…, H, W)."""
-    return np.take_along_axis(table, np.clip(index, 0, 3)[..., None, :, :], axis=-3)[..., 0, :, :]
+    through = np.where(borders_cell, to_door[..., None, None] + from_door, UNREACHABLE).min(-3)
+    a, b = member
+    sa_, sb_ = sa[..., None, None], sb[..., None, None]
+    same_room = (a >= 0) & ((a == sa_) | (a == sb_) | (b == sa_) | (b == sb_))
+    direct = np.abs(x - source[..., 0, None, None]) + np.abs(y - source[..., 1, None, None])
+    best = np.where(same_room, np.minimum(direct, through), through)
+    return np.where(a >= 0, best, UNREACHABLE)
 
 
 def generate(config: Config, uniforms: np.ndarray, plans: np.ndarray | None = None) -> Worlds:
@@ -283,14 +272,14 @@ def goal_distances(config, plans, member, elevator, entrance, target) -> np.ndar
             rows[:, None, None], every_b, every_f, elevator_cells[..., 1], elevator_cells[..., 0]
         ],
     )
-    from_elevator = floor_distances(plans, member, elevator_cells, em)  # (n, B, F, H, W)
+    from_elevator = floor_distances(plans, member, elevator_cells, em).astype(np.int32)
     ground = plans[:, :, 0]
     ground_member = (first[:, :, 0], second[:, :, 0])
     nm = (
         first[rows[:, None], np.arange(buildings)[None], 0, entrance[..., 1], entrance[..., 0]],
         second[rows[:, None], np.arange(buildings)[None], 0, entrance[..., 1], entrance[..., 0]],
     )
-    from_entrance = floor_distances(ground, ground_member, entrance, nm)  # (n, B, H, W)
+    from_entrance = floor_distances(ground, ground_member, entrance, nm).astype(np.int32)
     if config.goal == "elevator":
         return from_elevator
     elevator_to_entrance = from_entrance[
@@ -308,9 +297,8 @@ def goal_distances(config, plans, member, elevator, entrance, target) -> np.ndar
     target_plan = plans[rows, tb, tf]
     target_member = (first[rows, tb, tf], second[rows, tb, tf])
     tm = (target_member[0][rows, ty, tx], target_member[1][rows, ty, tx])
-    from_target = floor_distances(
-        target_plan, target_member, np.stack([tx, ty], -1), tm
-    )  # (n, H, W)
+    from_target = floor_distances(target_plan, target_member, np.stack([tx, ty], -1), tm)
+    from_target = from_target.astype(np.int32)  # (n, H, W)
     elevator_t = elevator[rows, tb]
     elevator_to_target = from_target[rows, elevator_t[:, 1], elevator_t[:, 0]]
     entrance_t = entrance[rows, tb]
