@@ -13,3 +13,6 @@ if "nudge/MeetingRoom-v0" not in gymnasium.registry:
         vector_entry_point="nudge_dsl.envs.meetingroom.vector:MeetingRoomVector",
         disable_env_checker=False,
     )
+
+if "nudge/FourRooms-v0" not in gymnasium.registry:
+    gymnasium.register("nudge/FourRooms-v0", entry_point="nudge_dsl.envs.fourrooms.env:FourRooms")

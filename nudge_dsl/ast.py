@@ -123,12 +123,13 @@ class Keyword:
 
 @dataclass(frozen=True)
 class EnvDecl:
-    """`:- env meetingroom with n_floors = 4.`"""
+    """`:- env meetingroom with n_floors = 4.` or `:- env "corridor.py:Corridor".`"""
 
     name: str
     keywords: tuple[Keyword, ...] = ()
     span: Span = _span()
     name_span: Span = _span()
+    is_reference: bool = False  # a quoted "module:Class" or "file.py:Class"
 
 
 @dataclass(frozen=True)

@@ -51,7 +51,7 @@ def parse_binding(text: str | None, predicate: str, default_module: str | None) 
     return Binding(module, function or predicate, module.endswith(".py"))
 
 
-def resolve(binding: Binding, base_directory: Path) -> Resolution:
+def resolve(binding: Binding, base_directory: Path, what: str = "function") -> Resolution:
     module, problem = _load_module(binding, base_directory)
     if module is None:
         return Resolution(None, problem, _module_hint(binding))
@@ -60,7 +60,7 @@ def resolve(binding: Binding, base_directory: Path) -> Resolution:
         candidates = [name for name, value in vars(module).items() if callable(value)]
         return Resolution(
             None,
-            f"`{binding.module}` has no function `{binding.function}`",
+            f"`{binding.module}` has no {what} `{binding.function}`",
             did_you_mean(binding.function, candidates),
         )
     if not callable(function):

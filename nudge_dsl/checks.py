@@ -13,7 +13,13 @@ from types import MappingProxyType
 
 from . import ast, bindings
 from .diagnostics import Diagnostic, sort_diagnostics
-from .environments import EnvironmentInfo, EnvironmentResolver, find_environment, known_environments
+from .environments import (
+    EnvironmentInfo,
+    EnvironmentResolver,
+    environment_from_reference,
+    find_environment,
+    known_environments,
+)
 from .graphs import strongly_connected_components
 from .parser import ParseResult, parse
 from .source import SourceFile, Span
@@ -176,7 +182,15 @@ class _Checker:
                 )
                 continue
             self.environment_decl = decl
-            lookup = self.environments(decl.name)
+            if decl.is_reference:
+                lookup = environment_from_reference(decl.name, self.source.directory)
+                if lookup.info is None:
+                    self.report(
+                        decl.name_span, "E111", f"environment `{decl.name}`: {lookup.problem}"
+                    )
+                    continue
+            else:
+                lookup = self.environments(decl.name)
             if lookup.info is None:
                 problem = f" ({lookup.problem})" if lookup.problem else ""
                 known = known_environments()

@@ -6,9 +6,11 @@ group, so the checker finds them by the name a rule file gives without importing
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable
 from dataclasses import dataclass
 from importlib import metadata
+from pathlib import Path
 
 ENTRY_POINT_GROUP = "nudge_dsl.environments"
 
@@ -28,6 +30,8 @@ class EnvironmentInfo:
     actions: tuple[str, ...]
     valuation_module: str | None = None
     keywords: tuple[KeywordSpec, ...] = ()
+    gym_id: str | None = None  # how the runtime makes it: `gymnasium.make(gym_id, **keywords)`
+    factory: Callable | None = None  # or by calling this with the keywords
 
     def keyword(self, name: str) -> KeywordSpec | None:
         return next((spec for spec in self.keywords if spec.name == name), None)
@@ -60,3 +64,52 @@ def find_environment(name: str) -> EnvironmentLookup:
     if not isinstance(info, EnvironmentInfo):
         return EnvironmentLookup(None, f"`{entries[0].value}` is not an EnvironmentInfo")
     return EnvironmentLookup(info)
+
+
+_KINDS = {"int": int, "float": float, "bool": bool, "str": str, "tuple": tuple}
+
+
+def environment_from_reference(reference: str, base_directory: Path) -> EnvironmentLookup:
+    """An environment named by its class, `"file.py:Class"` or `"package.module:Class"`.
+
+    The class lists its actions in `action_names` and may name its valuation module in
+    `valuation_module`; its constructor's parameters are the rule file's keywords.
+    """
+    from . import bindings
+
+    if ":" not in reference:
+        return EnvironmentLookup(None, 'write the class as "file.py:Class" or "module:Class"')
+    binding = bindings.parse_binding(reference, "", None)
+    resolution = bindings.resolve(binding, base_directory, what="class")
+    if resolution.function is None:
+        hint = f"; {resolution.hint}" if resolution.hint else ""
+        return EnvironmentLookup(None, f"{resolution.problem}{hint}")
+    cls = resolution.function
+    actions = getattr(cls, "action_names", None)
+    if not (isinstance(actions, tuple | list) and all(isinstance(a, str) for a in actions)):
+        return EnvironmentLookup(
+            None,
+            f"`{binding.function}` has no `action_names`; "
+            'list its actions in order, e.g. `action_names = ("left", "right")`',
+        )
+    keywords = []
+    for parameter in list(inspect.signature(cls).parameters.values()):
+        if parameter.kind not in (parameter.POSITIONAL_OR_KEYWORD, parameter.KEYWORD_ONLY):
+            continue
+        if parameter.name == "render_mode":
+            continue
+        annotation = parameter.annotation
+        name = annotation if isinstance(annotation, str) else getattr(annotation, "__name__", "")
+        kind = _KINDS.get(name.split("[")[0], object)
+        keywords.append(
+            KeywordSpec(parameter.name, (int, float, bool, str, tuple) if kind is object else kind)
+        )
+    return EnvironmentLookup(
+        EnvironmentInfo(
+            binding.function,
+            tuple(actions),
+            getattr(cls, "valuation_module", None),
+            tuple(keywords),
+            factory=cls,
+        )
+    )

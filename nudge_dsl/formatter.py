@@ -117,7 +117,8 @@ def format_signature(signature: ast.Signature) -> str:
 
 def _format_declaration(decl: ast.Declaration) -> str:
     if isinstance(decl, ast.EnvDecl):
-        return _with_keywords(f":- env {decl.name}", decl.keywords)
+        name = format_string(decl.name) if decl.is_reference else decl.name
+        return _with_keywords(f":- env {name}", decl.keywords)
     if isinstance(decl, ast.TypeDecl):
         return f":- type {decl.name} = [{', '.join(c.name for c in decl.constants)}]."
     if isinstance(decl, ast.ValuationDecl):

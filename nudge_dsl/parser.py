@@ -462,8 +462,12 @@ def _decode_string(token: Token, parser: _ClauseParser) -> str:
 
 
 def _build_env(tree: Tree, span: Span, parser: _ClauseParser) -> ast.EnvDecl:
-    (name,) = _tokens(tree, "NAME")
-    return ast.EnvDecl(name.value, _build_keywords(tree, parser), span, _token_span(name))
+    (token,) = _tokens(tree, "NAME", "STRING")
+    keywords = _build_keywords(tree, parser)
+    if token.type == "STRING":
+        reference = _decode_string(token, parser)
+        return ast.EnvDecl(reference, keywords, span, _token_span(token), is_reference=True)
+    return ast.EnvDecl(token.value, keywords, span, _token_span(token))
 
 
 def _build_type(tree: Tree, span: Span, parser: _ClauseParser) -> ast.TypeDecl:

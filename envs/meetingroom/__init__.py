@@ -17,6 +17,7 @@ ENVIRONMENT = EnvironmentInfo(
         KeywordSpec("goal", str, 'the success cell: `"target"`, `"elevator"` or `"entrance"`'),
         KeywordSpec("walls_fixed", bool, "keep one floor plan per building for all episodes"),
     ),
+    gym_id="nudge/MeetingRoom-v0",
 )
 
 __all__ = ["ACTIONS", "ENVIRONMENT"]

@@ -1,0 +1,48 @@
+"""Valuation functions for FourRooms rule files.
+
+Each takes the observation batch `(B, 13)` and the constant indices of its arguments
+(one tensor per argument, one entry per grounding) and returns `(B, K)` truth values.
+Rooms are the constants of the rule file's `room` type, in the order `nw, ne, se, sw`
+(clockwise); a hallway cell lies in both rooms it joins.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from .layout import LAYOUT, ROOM_MASKS
+
+_MASKS = torch.from_numpy(ROOM_MASKS).float()  # (4, 13, 13)
+
+
+def _rooms_at(xy: torch.Tensor) -> torch.Tensor:
+    """(B, 4): which rooms each cell lies in."""
+    x = xy[:, 0].long().clamp(0, 12)
+    y = xy[:, 1].long().clamp(0, 12)
+    return _MASKS[:, y, x].T
+
+
+def in_room(obs: torch.Tensor, agent: torch.Tensor, room: torch.Tensor) -> torch.Tensor:
+    return _rooms_at(obs[:, LAYOUT.position])[:, room]
+
+
+def goal_in(obs: torch.Tensor, room: torch.Tensor) -> torch.Tensor:
+    goal = obs[:, LAYOUT.position] + obs[:, LAYOUT.goal_delta]
+    return _rooms_at(goal)[:, room]
+
+
+def clockwise_of(obs: torch.Tensor, room: torch.Tensor, other: torch.Tensor) -> torch.Tensor:
+    """`clockwise_of(R, S)`: S is the room after R going clockwise."""
+    related = ((room + 1) % 4 == other).float()
+    return related.expand(obs.shape[0], -1)
+
+
+def opposite(obs: torch.Tensor, room: torch.Tensor, other: torch.Tensor) -> torch.Tensor:
+    related = ((room + 2) % 4 == other).float()
+    return related.expand(obs.shape[0], -1)
+
+
+def at_goal_side(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    """The goal is within the 3×3 view: one step or less away in each direction."""
+    delta = obs[:, LAYOUT.goal_delta].abs()
+    return ((delta[:, 0] <= 1) & (delta[:, 1] <= 1)).float()

@@ -1,0 +1,12 @@
+"""Valuation functions for `corridor.pl`: each takes the observation batch and one
+index tensor per predicate argument, and returns truth values of shape (B,)."""
+
+import torch
+
+
+def goal_left(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    return (obs[:, 0] < 0).float()
+
+
+def goal_right(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    return (obs[:, 0] > 0).float()
