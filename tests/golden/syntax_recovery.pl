@@ -7,7 +7,7 @@
 % expect: 21:29: error[E005]: unknown escape `\q` in string
 % expect: 22:26: error[E001]: unexpected `]`; expected a name
 % expect: 24:14: error[E001]: unexpected `:-`; expected `,` or `.`
-% expect: 25:7: error[E001]: unexpected `.`; expected a name
+% expect: 25:7: error[E001]: unexpected `.`; expected a name or a string
 % expect: 26:15: error[E003]: unterminated string
 % Syntax errors: each is reported once, and parsing resumes at the next clause.
 :- type agent = [agent].

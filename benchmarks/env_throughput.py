@@ -1,0 +1,81 @@
+"""Environment steps per second with random actions, resets included, in one run.
+
+    python benchmarks/env_throughput.py [--seconds 3]
+
+MeetingRoom with 1 building × 4 floors (the thesis setting): the single environment,
+the vector environment at N = 16, 256, 1,024 and 4,096, and MiniGrid's
+`MiniGrid-FourRooms-v0` as the external anchor (`pip install minigrid`, the `bench`
+extra). Each figure is the best of three timed runs of about `--seconds` each.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import gymnasium as gym
+import numpy as np
+
+import nudge_dsl.envs  # noqa: F401
+from nudge_dsl.envs.meetingroom.env import MeetingRoom
+from nudge_dsl.envs.meetingroom.vector import MeetingRoomVector
+
+THESIS = {"n_buildings": 1, "n_floors": 4}
+
+
+def single_rate(env: gym.Env, seconds: float) -> float:
+    rng = np.random.default_rng(0)
+    env.reset(seed=0)
+    steps, start = 0, time.perf_counter()
+    actions = rng.integers(0, env.action_space.n, 100_000)
+    while time.perf_counter() - start < seconds:
+        for action in actions[:2_000]:
+            _, _, terminated, truncated, _ = env.step(int(action))
+            if terminated or truncated:
+                env.reset()
+        steps += 2_000
+    return steps / (time.perf_counter() - start)
+
+
+def vector_rate(count: int, seconds: float) -> float:
+    env = MeetingRoomVector(count, **THESIS)
+    env.reset(seed=0)
+    actions = np.random.default_rng(0).integers(0, 6, (64, count))
+    for row in actions[:8]:
+        env.step(row)
+    steps, start = 0, time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        for row in actions:
+            env.step(row)
+        steps += len(actions) * count
+    return steps / (time.perf_counter() - start)
+
+
+def best(measure, *args) -> float:
+    return max(measure(*args) for _ in range(3))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=3.0)
+    args = parser.parse_args()
+    rows = [("MeetingRoom (single)", best(single_rate, MeetingRoom(**THESIS), args.seconds))]
+    for count in (16, 256, 1_024, 4_096):
+        rows.append((f"MeetingRoomVector N={count:,}", best(vector_rate, count, args.seconds)))
+    try:
+        import minigrid  # noqa: F401
+
+        anchor = gym.make("MiniGrid-FourRooms-v0")
+        rows.append(("MiniGrid-FourRooms-v0 (single)", best(single_rate, anchor, args.seconds)))
+    except ImportError:
+        print("minigrid is not installed: pip install 'nudge-dsl[bench]' for the anchor")
+    anchor_rate = rows[-1][1] if rows[-1][0].startswith("MiniGrid") else None
+    print(f"random actions, resets included, 1 building x 4 floors, best of 3 x {args.seconds} s")
+    print(f"{'environment':<32} {'steps/s':>14} {'vs MiniGrid':>12}")
+    for name, rate in rows:
+        ratio = f"{rate / anchor_rate:>11,.1f}×" if anchor_rate else ""
+        print(f"{name:<32} {rate:>14,.0f} {ratio}")
+
+
+if __name__ == "__main__":
+    main()
