@@ -210,5 +210,147 @@ def compile_command(
     typer.echo(compiled_summary(compiled, file, elapsed))
 
 
+class MetaKind(str, Enum):
+    logic = "logic"
+    neural = "neural"
+
+
+@app.command(
+    epilog="Example: nudge train rules/meetingroom.pl --steps 300000 --envs 32 --seed 1",
+)
+def train(
+    file: Annotated[
+        Path | None,
+        typer.Argument(exists=True, dir_okay=False, readable=True, help="The rule file."),
+    ] = None,
+    steps: Annotated[int | None, typer.Option(min=1, help="Environment steps in all.")] = None,
+    envs: Annotated[int | None, typer.Option(min=1, help="Parallel environments.")] = None,
+    seed: Annotated[int | None, typer.Option(help="Random seed.")] = None,
+    device: Annotated[str, typer.Option(help="`auto`, `cpu` or `cuda`.")] = "cpu",
+    out: Annotated[Path | None, typer.Option(help="Folder for run directories.")] = None,
+    config: Annotated[
+        Path | None, typer.Option(exists=True, dir_okay=False, help="A TOML config file.")
+    ] = None,
+    meta: Annotated[
+        MetaKind | None, typer.Option(help="`logic`, or `neural` for the neural baselines.")
+    ] = None,
+    setting: Annotated[
+        list[str] | None, typer.Option("--set", help="Override one setting: `option.clip=0.2`.")
+    ] = None,
+    resume: Annotated[
+        Path | None, typer.Option(file_okay=False, help="Continue this run directory.")
+    ] = None,
+) -> None:
+    """Train the agent a rule file declares with option-PPO; print the learned rules.
+
+    A run directory keeps the resolved config, the rule file, metrics.csv and the
+    latest and best checkpoints; `--resume RUN_DIR` continues from the latest.
+    """
+    from nudge_dsl.training import config as configuration
+    from nudge_dsl.training import session as sessions
+    from nudge_dsl.training.optionppo import TrainingError
+
+    if (file is None) == (resume is None):
+        raise typer.BadParameter("give a rule file, or --resume RUN_DIR (not both)")
+    if device == "auto":
+        device = "cuda" if __import__("torch").cuda.is_available() else "cpu"
+    try:
+        if resume is not None:
+            run = sessions.resume(resume, steps)
+        else:
+            overrides = dict(_split_setting(item) for item in setting or [])
+            chosen = configuration.load(
+                config,
+                overrides,
+                total_steps=steps,
+                num_envs=envs,
+                seed=seed,
+                device=device,
+                meta=meta.value if meta else None,
+            )
+            run = sessions.create(file, chosen, out)
+        typer.echo(f"run directory: {run.directory}")
+        with _progress(run) as show:
+            sessions.train(run, show)
+    except compiler.CompileError as error:
+        typer.echo(render_text(list(error.diagnostics), 1), err=True)
+        raise typer.Exit(1) from None
+    except (configuration.ConfigError, sessions.SessionError, TrainingError) as error:
+        typer.echo(f"error: {error}", err=True)
+        raise typer.Exit(1) from None
+    typer.echo(sessions.learned_rules(run))
+
+
+def _split_setting(item: str) -> tuple[str, str]:
+    key, equals, value = item.partition("=")
+    if not equals:
+        raise typer.BadParameter(f"`{item}` is not `key=value`", param_hint="--set")
+    return key.strip(), value.strip()
+
+
+def _progress(run):
+    from contextlib import contextmanager
+
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    @contextmanager
+    def display():
+        columns = (
+            TextColumn("[bold]{task.description}"),
+            BarColumn(),
+            TextColumn("{task.completed:,.0f}/{task.total:,.0f} steps"),
+            TextColumn("{task.fields[status]}"),
+            TimeRemainingColumn(),
+        )
+        with Progress(*columns, transient=False) as progress:
+            task = progress.add_task(
+                "training",
+                total=run.config.updates * run.config.rollout_length * run.config.num_envs,
+                completed=run.trainer.steps,
+                status="",
+            )
+
+            def show(row: dict) -> None:
+                lengths = " ".join(
+                    f"{k[7:]}={v:.1f}" for k, v in row.items() if k.startswith("length_") and v == v
+                )
+                status = (
+                    f"{row['steps_per_s']:,.0f} steps/s  return {row['return']:.2f}  "
+                    f"success {row['success']:.0%}  {lengths}"
+                )
+                progress.update(task, completed=row["steps"], status=status)
+
+            yield show
+
+    return display()
+
+
+@app.command(epilog="Example: nudge pretrain rules/meetingroom.pl --option to_target --goal target")
+def pretrain(
+    file: Annotated[Path, typer.Argument(exists=True, dir_okay=False, help="The rule file.")],
+    option: Annotated[str, typer.Option(help="The option to pretrain.")],
+    goal: Annotated[str, typer.Option(help="The sub-task: the env's `goal` keyword.")] = "target",
+    steps: Annotated[int, typer.Option(min=1, help="Environment steps.")] = 300_000,
+    floors: Annotated[int, typer.Option(min=1, help="Floors in the sub-task world.")] = 1,
+    seed: Annotated[int, typer.Option(help="Random seed.")] = 0,
+    output: Annotated[Path, typer.Option("-o", "--output", help="Checkpoint to write.")] = Path(
+        "pretrained/option.pt"
+    ),
+) -> None:
+    """Train one option alone on its sub-task and save a checkpoint for `checkpoint = ...`."""
+    from nudge_dsl.training import pretraining
+    from nudge_dsl.training.session import SessionError
+
+    try:
+        result = pretraining.pretrain(file, option, goal, steps, floors, seed, output)
+    except compiler.CompileError as error:
+        typer.echo(render_text(list(error.diagnostics), 1), err=True)
+        raise typer.Exit(1) from None
+    except (SessionError, ValueError) as error:
+        typer.echo(f"error: {error}", err=True)
+        raise typer.Exit(1) from None
+    typer.echo(result)
+
+
 def main() -> None:
     app()

@@ -6,13 +6,16 @@ from typing import ClassVar
 
 import gymnasium as gym
 import numpy as np
+import torch
 from gymnasium import spaces
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from .core import MeetingRoomBatch, observation_space
-from .world import Config
+from .core import VIEW_RADIUS, MeetingRoomBatch, observation_space
+from .world import Config, Worlds
+
+WORLD_FIELDS = tuple(Worlds.__dataclass_fields__)
 
 
 class MeetingRoomVector(VectorEnv):
@@ -78,6 +81,51 @@ class MeetingRoomVector(VectorEnv):
     @property
     def worlds(self):
         return self._batch.worlds
+
+    def state_dict(self) -> dict:
+        """Everything needed to continue exactly, as tensors and plain values."""
+        batch = self._batch
+
+        def tensors(worlds):
+            if worlds is None:
+                return None
+            return {
+                f: torch.from_numpy(np.ascontiguousarray(getattr(worlds, f))) for f in WORLD_FIELDS
+            }
+
+        return {
+            "worlds": tensors(batch.worlds),
+            "pending": tensors(batch.pending),
+            "stale": torch.from_numpy(batch.stale.copy()),
+            "position": torch.from_numpy(batch.position.copy()),
+            "steps": torch.from_numpy(batch.steps.copy()),
+            "autoreset": torch.from_numpy(self._autoreset.copy()),
+            "generators": [g.bit_generator.state for g in batch.generators],
+            "plans": [None if p is None else torch.from_numpy(p) for p in batch.plans],
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        batch = self._batch
+
+        def worlds(data):
+            return None if data is None else Worlds(*(data[f].numpy().copy() for f in WORLD_FIELDS))
+
+        batch.worlds, batch.pending = worlds(state["worlds"]), worlds(state["pending"])
+        batch.stale = state["stale"].numpy().copy()
+        batch.position = state["position"].numpy().copy()
+        batch.steps = state["steps"].numpy().copy()
+        self._autoreset = state["autoreset"].numpy().copy()
+        generators = []
+        for saved in state["generators"]:
+            generator = np.random.Generator(np.random.PCG64())
+            generator.bit_generator.state = saved
+            generators.append(generator)
+        batch.generators = generators
+        batch.plans = [None if p is None else p.numpy().copy() for p in state["plans"]]
+        r = VIEW_RADIUS
+        batch.padded[:] = True
+        batch.padded[:, :, :, r:-r, r:-r] = batch.worlds.walls
+        self._seeded = True
 
     @property
     def position(self) -> np.ndarray:

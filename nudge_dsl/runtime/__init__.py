@@ -1,0 +1,1 @@
+"""The runtime: a compiled rule program as the meta policy over neural options."""

@@ -1,0 +1,57 @@
+"""Meta policies: the logic policy (a compiled rule program) and the neural one.
+
+The logic policy's probability of a choice is its head value, summed over the head's
+ground atoms, plus a floor ε = γ·ln 2 (the value NSFR gives every head at
+initialisation), normalised over the choices: p(c) = (v_c + ε) / Σ (v + ε). The floor
+keeps every choice possible, as NUDGE's policy does, even when no rule fires.
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+from torch import nn
+from torch.distributions import Categorical
+
+from nudge_dsl.compiler import TensorProgram
+
+from .networks import mlp
+
+
+class LogicPolicy(nn.Module):
+    def __init__(self, program: TensorProgram, heads: list[str], targets: list[int], choices: int):
+        """`heads[i]` is a head predicate whose probability mass goes to choice `targets[i]`."""
+        super().__init__()
+        self.program = program
+        self.heads = heads
+        self.choices = choices
+        self.floor = program.gamma * math.log(2)
+        columns = [atom for head in heads for atom in program.atoms.atoms_of(head)]
+        owner = [i for i, head in enumerate(heads) for _ in program.atoms.atoms_of(head)]
+        self.register_buffer("columns", torch.tensor(columns, dtype=torch.long), False)
+        self.register_buffer("atom_head", torch.tensor(owner, dtype=torch.long), False)
+        self.register_buffer("head_target", torch.tensor(targets, dtype=torch.long), False)
+
+    def head_values(self, obs: torch.Tensor) -> torch.Tensor:
+        """(B, heads): each head's value, summed over its ground atoms."""
+        values = self.program(obs)[:, self.columns]
+        total = torch.zeros(obs.shape[0], len(self.heads), dtype=values.dtype, device=obs.device)
+        return total.index_add(1, self.atom_head, values)
+
+    def distribution(self, obs: torch.Tensor) -> Categorical:
+        heads = self.head_values(obs) + self.floor
+        mass = torch.zeros(obs.shape[0], self.choices, dtype=heads.dtype, device=obs.device)
+        mass = mass.index_add(1, self.head_target, heads)
+        return Categorical(probs=mass / mass.sum(dim=1, keepdim=True))
+
+
+class NeuralPolicy(nn.Module):
+    """An MLP actor over the same choices (for the neural baselines)."""
+
+    def __init__(self, inputs: int, choices: int, hidden: tuple[int, ...] = (64, 64)) -> None:
+        super().__init__()
+        self.actor = mlp(inputs, hidden, choices)
+
+    def distribution(self, obs: torch.Tensor) -> Categorical:
+        return Categorical(logits=self.actor(obs))

@@ -1,0 +1,1 @@
+"""Option-PPO training: rollouts, SMDP advantages, losses, run directories."""

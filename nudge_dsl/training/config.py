@@ -1,0 +1,152 @@
+"""Training configuration: thesis Table 4.1 by default, overridable from TOML and the CLI."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field, fields, replace
+from pathlib import Path
+
+import tomllib
+
+
+class ConfigError(ValueError):
+    """A configuration value or file is wrong; the message names it."""
+
+
+@dataclass(frozen=True)
+class Role:
+    """Hyperparameters of one trained part: the meta policy, or the options."""
+
+    learning_rate: float
+    clip: float
+    entropy: float
+    value: float
+    half_life: float  # of the exponential learning-rate decay, as a fraction of training
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    total_steps: int = 300_000
+    num_envs: int = 32
+    steps_per_update: int = 512
+    epochs: int = 6
+    batch_size: int = 256
+    gamma: float = 0.9
+    gae_lambda: float = 0.0
+    meta_logic: Role = field(default_factory=lambda: Role(0.001, 0.2, 0.00001, 0.0025, 0.25))
+    meta_neural: Role = field(default_factory=lambda: Role(0.002, 0.2, 0.1, 0.05, 0.25))
+    option: Role = field(default_factory=lambda: Role(0.002, 0.1, 0.1, 0.05, 0.10))
+    termination_entropy: float = 0.1
+    termination_regularizer: float = -0.2
+    normalize_rewards: bool = True
+    normalize_advantages: bool = True
+    max_grad_norm: float = 0.5
+    seed: int = 0
+    device: str = "cpu"
+    meta: str = "logic"  # or "neural": the neural baselines over the same choices
+    checkpoint_every: int = 10  # updates
+
+    def __post_init__(self) -> None:
+        problems = []
+        if self.num_envs < 1 or self.steps_per_update < self.num_envs:
+            problems.append("steps_per_update must be at least num_envs, and num_envs ≥ 1")
+        if self.batch_size < 1 or self.batch_size > self.steps_per_update:
+            problems.append("batch_size must lie in [1, steps_per_update]")
+        if not 0 <= self.gae_lambda <= 1 or not 0 < self.gamma <= 1:
+            problems.append("gamma must lie in (0, 1] and gae_lambda in [0, 1]")
+        if self.meta not in ("logic", "neural"):
+            problems.append("meta must be `logic` or `neural`")
+        if problems:
+            raise ConfigError("; ".join(problems))
+
+    @property
+    def rollout_length(self) -> int:
+        return self.steps_per_update // self.num_envs
+
+    @property
+    def updates(self) -> int:
+        return max(1, self.total_steps // (self.rollout_length * self.num_envs))
+
+
+def load(path: Path | None, overrides: dict[str, str] | None = None, **direct) -> TrainConfig:
+    """Defaults, then a TOML file, then `key=value` overrides (`option.clip=0.2`)."""
+    config = TrainConfig()
+    if path is not None:
+        try:
+            data = tomllib.loads(path.read_text(encoding="utf-8"))
+        except (OSError, tomllib.TOMLDecodeError) as error:
+            raise ConfigError(f"{path}: {error}") from None
+        config = _apply(config, _flatten(data), str(path))
+    config = _apply(config, dict(overrides or {}), "--set")
+    return _apply(config, {k: v for k, v in direct.items() if v is not None}, "the command line")
+
+
+def _flatten(data: dict, prefix: str = "") -> dict:
+    flat = {}
+    for key, value in data.items():
+        if isinstance(value, dict):
+            flat |= _flatten(value, f"{prefix}{key}.")
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat
+
+
+def _apply(config: TrainConfig, values: dict, origin: str) -> TrainConfig:
+    names = {f.name: f for f in fields(TrainConfig)}
+    for key, value in values.items():
+        top, _, sub = key.partition(".")
+        if top not in names:
+            raise ConfigError(f"{origin}: unknown setting `{key}`; known: {', '.join(names)}")
+        current = getattr(config, top)
+        try:
+            if sub:
+                if not dataclasses.is_dataclass(current) or sub not in {
+                    f.name for f in fields(current)
+                }:
+                    raise ConfigError(f"{origin}: unknown setting `{key}`")
+                inner = replace(current, **{sub: _coerce(value, type(getattr(current, sub)))})
+                config = replace(config, **{top: inner})
+            else:
+                config = replace(config, **{top: _coerce(value, type(current))})
+        except (TypeError, ValueError) as error:
+            raise ConfigError(f"{origin}: `{key}` = {value!r}: {error}") from None
+    return config
+
+
+def _coerce(value, kind: type):
+    if isinstance(value, str) and kind is not str:
+        if kind is bool:
+            if value.lower() not in ("true", "false"):
+                raise ValueError("expected true or false")
+            return value.lower() == "true"
+        return kind(value)
+    if kind is float and isinstance(value, int):
+        return float(value)
+    if not isinstance(value, kind):
+        raise TypeError(f"expected {kind.__name__}")
+    return value
+
+
+def to_toml(config: TrainConfig) -> str:
+    lines, tables = [], []
+    for f in fields(config):
+        value = getattr(config, f.name)
+        if dataclasses.is_dataclass(value):
+            tables.append((f.name, value))
+        else:
+            lines.append(f"{f.name} = {toml_value(value)}")
+    for name, role in tables:
+        lines += ["", f"[{name}]"] + [
+            f"{g.name} = {toml_value(getattr(role, g.name))}" for g in fields(role)
+        ]
+    return "\n".join(lines) + "\n"
+
+
+def toml_value(value) -> str:
+    if isinstance(value, tuple | list):
+        return "[" + ", ".join(toml_value(v) for v in value) + "]"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return repr(value)

@@ -1,0 +1,30 @@
+"""The PPO losses of option-PPO (thesis Definition 3.2.3, Algorithms 2 and 3)."""
+
+from __future__ import annotations
+
+import torch
+
+
+def clipped(ratio: torch.Tensor, advantage: torch.Tensor, clip: float) -> torch.Tensor:
+    """PPO(x, y) = min(x·y, clip(x, 1 − ε, 1 + ε)·y), per sample."""
+    return torch.minimum(ratio * advantage, ratio.clamp(1 - clip, 1 + clip) * advantage)
+
+
+def policy_loss(new_logp, old_logp, advantage, clip: float) -> torch.Tensor:
+    return -clipped(torch.exp(new_logp - old_logp), advantage, clip).mean()
+
+
+def terminator_loss(beta, old_beta, continuation_advantage, regularizer: float, clip: float):
+    """−PPO(β/β_old, −(A + ξ)): terminate more where continuing is worse than the meta's
+    value (A = V_ω − V_meta < −ξ); ξ > 0 lengthens options."""
+    ratio = beta / old_beta.clamp_min(1e-6)
+    return -clipped(ratio, -(continuation_advantage + regularizer), clip).mean()
+
+
+def bernoulli_entropy(p: torch.Tensor) -> torch.Tensor:
+    p = p.clamp(1e-6, 1 - 1e-6)
+    return -(p * torch.log(p) + (1 - p) * torch.log(1 - p))
+
+
+def normalized(x: torch.Tensor) -> torch.Tensor:
+    return (x - x.mean()) / (x.std(unbiased=False) + 1e-8) if x.numel() > 1 else x

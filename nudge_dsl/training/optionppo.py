@@ -1,0 +1,399 @@
+"""Option-PPO (thesis Algorithms 1–3), readable top to bottom.
+
+Each update: roll out `rollout_length` steps in `num_envs` environments; compute SMDP
+targets for the meta policy and GAEO advantages for the options; then `epochs` passes of
+minibatch PPO on the meta policy, every option's intra-option policy (on its own
+decisions only) and every terminator, in one optimiser with a parameter group per role.
+A flat agent (meta policy over actions) is the special case where every step is a
+decision and there are no options.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+from torch.distributions import Categorical
+
+from nudge_dsl.runtime.agent import Agent
+from nudge_dsl.runtime.networks import RunningNorm
+
+from . import advantages, losses
+from .config import TrainConfig
+
+
+class TrainingError(RuntimeError):
+    """Training cannot go on (a NaN loss, say); the message says where and what was kept."""
+
+
+@dataclass
+class Rollout:
+    obs: torch.Tensor  # (T, N, D)
+    next_obs: torch.Tensor  # (T, N, D): s_{t+1}, the final observation on episode end
+    decision: torch.Tensor  # (T, N) bool: the meta policy chose at t
+    choice: torch.Tensor  # (T, N): the meta choice in force at t
+    meta_logp: torch.Tensor
+    meta_value: torch.Tensor  # (T + 1, N)
+    option_action: torch.Tensor  # (T, N): the action index within the option's choices
+    option_logp: torch.Tensor
+    option_value: torch.Tensor  # (T, N) V_ω(s_t) of the active option
+    next_option_value: torch.Tensor  # (T, N) V_ω(s_{t+1})
+    next_beta: torch.Tensor  # (T, N) β_ω(s_{t+1})
+    option_ended: torch.Tensor  # (T, N) bool
+    reward: torch.Tensor  # (T, N), normalised when configured
+    terminated: torch.Tensor
+    truncated: torch.Tensor
+    valid: torch.Tensor  # (T, N) false for the NEXT_STEP autoreset transition
+
+
+@dataclass
+class Statistics:
+    """What the rollouts showed, since the last report."""
+
+    returns: list[float] = field(default_factory=list)
+    successes: list[bool] = field(default_factory=list)
+    lengths: list[int] = field(default_factory=list)
+    option_steps: np.ndarray | None = None
+    option_arcs: np.ndarray | None = None
+    option_arc_steps: np.ndarray | None = None
+    option_beta: np.ndarray | None = None
+    meta_entropy: list[float] = field(default_factory=list)
+
+
+class OptionPPO:
+    def __init__(self, agent: Agent, env, config: TrainConfig) -> None:
+        self.agent, self.env, self.config = agent, env, config
+        self.device = torch.device(config.device)
+        self.reward_norm = RunningNorm(())
+        self.options = len(agent.spec.options)
+        self.optimizer = torch.optim.Adam(self._parameter_groups(), eps=1e-5)
+        self.base_rates = [group["lr"] for group in self.optimizer.param_groups]
+        self.update = 0
+        self.steps = 0
+        n = config.num_envs
+        self.rows = torch.arange(n)
+        self.obs = None
+        self.choice = torch.zeros(n, dtype=torch.long)
+        self.needs_decision = torch.ones(n, dtype=torch.bool)
+        self.resetting = torch.zeros(n, dtype=torch.bool)
+        self.discounted = torch.zeros(n, dtype=torch.float64)
+        self.episode_return = np.zeros(n)
+        self.episode_length = np.zeros(n, dtype=np.int64)
+        self.arc_length = np.zeros(n, dtype=np.int64)
+        self.stats = self._fresh_statistics()
+
+    # --- set-up -------------------------------------------------------------------------
+
+    def _parameter_groups(self) -> list[dict]:
+        config, agent = self.config, self.agent
+        meta_role = config.meta_logic if agent.spec.meta == "logic" else config.meta_neural
+        groups = [
+            {
+                "params": list(agent.meta.parameters()),
+                "role": meta_role,
+                "lr": meta_role.learning_rate,
+            },
+            {
+                "params": list(agent.meta_critic.parameters()),
+                "role": meta_role,
+                "lr": meta_role.learning_rate,
+            },
+        ]
+        if self.options:
+            parts = [
+                *agent.actors.parameters(),
+                *agent.critics.parameters(),
+                *agent.terminators.parameters(),
+            ]
+            groups.append(
+                {"params": parts, "role": config.option, "lr": config.option.learning_rate}
+            )
+        for group in groups:
+            group["params"] = [p for p in group["params"] if p.requires_grad]
+        return [g for g in groups if g["params"]]
+
+    def _fresh_statistics(self) -> Statistics:
+        k = max(self.options, 1)
+        return Statistics(
+            option_steps=np.zeros(k),
+            option_arcs=np.zeros(k),
+            option_arc_steps=np.zeros(k),
+            option_beta=np.zeros(k),
+        )
+
+    def start(self, seed: int) -> None:
+        obs, _ = self.env.reset(seed=seed)
+        self.obs = torch.as_tensor(obs)
+
+    # --- acting -------------------------------------------------------------------------
+
+    @torch.no_grad()
+    def collect(self) -> Rollout:
+        config, agent = self.config, self.agent
+        steps, n = config.rollout_length, config.num_envs
+        record: dict[str, list[torch.Tensor]] = {name: [] for name in Rollout.__dataclass_fields__}
+        outputs = agent.option_outputs(self.obs) if self.options else None
+        for _ in range(steps):
+            obs = self.obs
+            valid = ~self.resetting
+            dist = agent.meta_distribution(obs)
+            sampled = dist.sample()
+            self.stats.meta_entropy.append(float(dist.entropy().mean()))
+            decide = self.needs_decision & valid
+            choice = torch.where(self.needs_decision, sampled, self.choice)
+            record["meta_logp"].append(dist.log_prob(choice))
+            record["meta_value"].append(agent.meta_value(obs))
+            if self.options:
+                logits, values, _ = outputs
+                acting = Categorical(logits=logits[self.rows, choice])
+                local = acting.sample()
+                action = agent.option_actions[choice, local]
+                record["option_logp"].append(acting.log_prob(local))
+                record["option_value"].append(values[self.rows, choice])
+            else:
+                local = torch.zeros(n, dtype=torch.long)
+                action = agent.choice_actions[choice]
+                record["option_logp"].append(torch.zeros(n))
+                record["option_value"].append(torch.zeros(n))
+            next_obs, reward, terminated, truncated, _ = self.env.step(action.numpy())
+            next_obs = torch.as_tensor(next_obs)
+            terminated = torch.as_tensor(terminated) & valid
+            truncated = torch.as_tensor(truncated) & valid
+            reward = torch.as_tensor(reward, dtype=torch.float64)
+            done = terminated | truncated
+            if self.options:
+                outputs = agent.option_outputs(next_obs)
+                _, next_values, next_betas = outputs
+                beta = next_betas[self.rows, choice]
+                ended = (torch.rand(n) < beta) | done
+                record["next_option_value"].append(next_values[self.rows, choice])
+                record["next_beta"].append(beta)
+            else:
+                ended = torch.ones(n, dtype=torch.bool)
+                record["next_option_value"].append(torch.zeros(n))
+                record["next_beta"].append(torch.ones(n))
+            self._count(valid, choice, ended, reward, done, terminated, record.get("next_beta")[-1])
+            self.discounted = self.discounted * config.gamma * (~done) + reward
+            if config.normalize_rewards:
+                self.reward_norm.update(self.discounted[valid])
+                reward = self.reward_norm.scale(reward)
+            for name, value in (
+                ("obs", obs),
+                ("next_obs", next_obs),
+                ("decision", decide),
+                ("choice", choice),
+                ("option_action", local),
+                ("option_ended", ended),
+                ("reward", reward.float()),
+                ("terminated", terminated),
+                ("truncated", truncated),
+                ("valid", valid),
+            ):
+                record[name].append(value)
+            self.choice = choice
+            self.needs_decision = ended | ~valid
+            self.resetting = done
+            self.obs = next_obs
+        record["meta_value"].append(agent.meta_value(self.obs))
+        self.steps += steps * n
+        return Rollout(**{name: torch.stack(values) for name, values in record.items()})
+
+    def _count(self, valid, choice, ended, reward, done, terminated, beta) -> None:
+        v = valid.numpy()
+        self.episode_return += np.where(v, reward.numpy(), 0.0)
+        self.episode_length += v
+        if self.options:
+            c, e = choice.numpy(), ended.numpy() & v
+            np.add.at(self.stats.option_steps, c[v], 1)
+            np.add.at(self.stats.option_beta, c[v], beta.numpy()[v])
+            self.arc_length += v
+            np.add.at(self.stats.option_arcs, c[e], 1)
+            np.add.at(self.stats.option_arc_steps, c[e], self.arc_length[e])
+            self.arc_length[e] = 0
+        finished = done.numpy()
+        for i in np.flatnonzero(finished):
+            self.stats.returns.append(float(self.episode_return[i]))
+            self.stats.successes.append(bool(terminated[i]))
+            self.stats.lengths.append(int(self.episode_length[i]))
+        self.episode_return[finished] = 0
+        self.episode_length[finished] = 0
+
+    # --- learning -----------------------------------------------------------------------
+
+    def learn(self, rollout: Rollout) -> dict[str, float]:
+        config, agent = self.config, self.agent
+        self._decay_learning_rates()
+        valid = rollout.valid
+        agent.obs_norm.update(rollout.obs[valid])
+        with torch.no_grad():
+            arc_ends = rollout.option_ended | rollout.terminated | rollout.truncated
+            targets = advantages.smdp_targets(
+                rollout.reward,
+                rollout.meta_value,
+                arc_ends,
+                rollout.terminated,
+                rollout.truncated,
+                valid,
+                config.gamma,
+                config.gae_lambda,
+            )
+            meta = {
+                "obs": rollout.obs[rollout.decision],
+                "choice": rollout.choice[rollout.decision],
+                "logp": rollout.meta_logp[rollout.decision],
+                "advantage": (targets - rollout.meta_value[:-1])[rollout.decision],
+                "target": targets[rollout.decision],
+            }
+            batches = [meta]
+            if self.options:
+                option_adv = advantages.option_advantages(
+                    rollout.reward,
+                    rollout.option_value,
+                    rollout.next_option_value,
+                    rollout.meta_value[1:],
+                    rollout.next_beta,
+                    ~arc_ends,
+                    rollout.terminated,
+                    valid,
+                    config.gamma,
+                    config.gae_lambda,
+                )
+                acting = {
+                    "obs": rollout.obs[valid],
+                    "option": rollout.choice[valid],
+                    "action": rollout.option_action[valid],
+                    "logp": rollout.option_logp[valid],
+                    "advantage": option_adv[valid],
+                    "target": (option_adv + rollout.option_value)[valid],
+                }
+                stopping = valid & ~(rollout.terminated | rollout.truncated)
+                ending = {
+                    "obs": rollout.next_obs[stopping],
+                    "option": rollout.choice[stopping],
+                    "beta": rollout.next_beta[stopping],
+                    "advantage": (rollout.next_option_value - rollout.meta_value[1:])[stopping],
+                }
+                batches += [acting, ending]
+        chunks = max(1, config.steps_per_update // config.batch_size)
+        totals: dict[str, float] = {}
+        for _ in range(config.epochs):
+            orders = [torch.randperm(len(b["obs"])) for b in batches]
+            for chunk in range(chunks):
+                parts = [
+                    {k: v[order[chunk::chunks]] for k, v in batch.items()}
+                    for batch, order in zip(batches, orders, strict=True)
+                ]
+                terms = self._losses(*parts)
+                loss = sum(terms.values())
+                if not torch.isfinite(loss):
+                    bad = [name for name, value in terms.items() if not torch.isfinite(value)]
+                    raise TrainingError(
+                        f"the {', '.join(bad)} loss became {float(loss)} "
+                        f"at update {self.update + 1}"
+                    )
+                self.optimizer.zero_grad()
+                loss.backward()
+                torch.nn.utils.clip_grad_norm_(agent.parameters(), config.max_grad_norm)
+                self.optimizer.step()
+                for name, value in terms.items():
+                    share = float(value.detach()) / (config.epochs * chunks)
+                    totals[name] = totals.get(name, 0.0) + share
+        self.update += 1
+        return totals
+
+    def _losses(self, meta, acting=None, ending=None) -> dict[str, torch.Tensor]:
+        config, agent = self.config, self.agent
+        role = config.meta_logic if agent.spec.meta == "logic" else config.meta_neural
+        terms = {}
+        if len(meta["obs"]):
+            dist = agent.meta_distribution(meta["obs"])
+            advantage = (
+                losses.normalized(meta["advantage"])
+                if config.normalize_advantages
+                else meta["advantage"]
+            )
+            terms["meta"] = (
+                losses.policy_loss(
+                    dist.log_prob(meta["choice"]), meta["logp"], advantage, role.clip
+                )
+                + role.value * ((agent.meta_value(meta["obs"]) - meta["target"]) ** 2).mean()
+                - role.entropy * dist.entropy().mean()
+            )
+        if acting is not None and len(acting["obs"]):
+            opt = config.option
+            logits, values, _ = agent.option_outputs(acting["obs"])
+            rows = torch.arange(len(acting["obs"]))
+            dist = Categorical(logits=logits[rows, acting["option"]])
+            advantage = (
+                losses.normalized(acting["advantage"])
+                if config.normalize_advantages
+                else acting["advantage"]
+            )
+            terms["option"] = (
+                losses.policy_loss(
+                    dist.log_prob(acting["action"]), acting["logp"], advantage, opt.clip
+                )
+                + opt.value * ((values[rows, acting["option"]] - acting["target"]) ** 2).mean()
+                - opt.entropy * dist.entropy().mean()
+            )
+        if ending is not None and len(ending["obs"]):
+            _, _, beta = agent.option_outputs(ending["obs"])
+            beta = beta[torch.arange(len(ending["obs"])), ending["option"]]
+            terms["terminator"] = (
+                losses.terminator_loss(
+                    beta,
+                    ending["beta"],
+                    ending["advantage"],
+                    config.termination_regularizer,
+                    config.option.clip,
+                )
+                - config.termination_entropy * losses.bernoulli_entropy(beta).mean()
+            )
+        return terms
+
+    def _decay_learning_rates(self) -> None:
+        progress = self.update / self.config.updates
+        for group, base in zip(self.optimizer.param_groups, self.base_rates, strict=True):
+            group["lr"] = base * 0.5 ** (progress / group["role"].half_life)
+
+    # --- reporting ----------------------------------------------------------------------
+
+    def report(self) -> dict[str, float]:
+        stats, names = self.stats, [o.name for o in self.agent.spec.options]
+        row: dict[str, float] = {
+            "episodes": len(stats.returns),
+            "return": float(np.mean(stats.returns)) if stats.returns else math.nan,
+            "success": float(np.mean(stats.successes)) if stats.successes else math.nan,
+            "length": float(np.mean(stats.lengths)) if stats.lengths else math.nan,
+            "meta_entropy": float(np.mean(stats.meta_entropy)) if stats.meta_entropy else math.nan,
+        }
+        total = stats.option_steps.sum()
+        for k, name in enumerate(names):
+            row[f"share_{name}"] = float(stats.option_steps[k] / total) if total else 0.0
+            arcs = stats.option_arcs[k]
+            row[f"length_{name}"] = float(stats.option_arc_steps[k] / arcs) if arcs else math.nan
+            steps = stats.option_steps[k]
+            row[f"beta_{name}"] = float(stats.option_beta[k] / steps) if steps else math.nan
+        self.stats = self._fresh_statistics()
+        return row
+
+
+def run(trainer: OptionPPO, on_update: Callable[[dict[str, float]], None]) -> None:
+    """Alternate rollouts and updates until the step budget is spent."""
+    start, steps_at_start = time.perf_counter(), trainer.steps
+    while trainer.update < trainer.config.updates:
+        rollout = trainer.collect()
+        metrics = trainer.learn(rollout)
+        elapsed = time.perf_counter() - start
+        row = {
+            "update": trainer.update,
+            "steps": trainer.steps,
+            "steps_per_s": (trainer.steps - steps_at_start) / max(elapsed, 1e-9),
+            **trainer.report(),
+            **{f"loss_{k}": v for k, v in metrics.items()},
+        }
+        on_update(row)

@@ -1,0 +1,82 @@
+"""Pretraining one option alone on its sub-task (thesis §3.1, §4.2).
+
+The option's intra-option actor and critic are trained as a flat PPO agent over the
+option's own choices, in the environment with `goal` set to the sub-task and (by
+default) a single floor; the checkpoint holds the option's actor, critic and (still
+initial) terminator, ready for `checkpoint = "..."` in the rule file.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import torch
+
+from nudge_dsl.compiler import CompileOptions, lower_file
+from nudge_dsl.runtime.agent import Agent, AgentError, AgentSpec, describe, save_option
+
+from .config import TrainConfig
+from .optionppo import OptionPPO, run
+from .session import SessionError, environment_keywords, make_vector_env
+
+
+def pretrain(
+    rule_file: Path, option: str, goal: str, steps: int, floors: int, seed: int, output: Path
+) -> str:
+    program = lower_file(str(rule_file))
+    keywords = environment_keywords(program, {"goal": goal, "n_floors": floors})
+    config = TrainConfig(total_steps=steps, meta="neural", seed=seed)
+    config = replace(config, meta_neural=config.option)  # the option's own hyperparameters
+    env = make_vector_env(program, config.num_envs, keywords)
+    size = int(env.single_observation_space.shape[0])
+    try:
+        full = describe(program, "logic", size)
+    except AgentError as error:
+        raise SessionError(str(error)) from None
+    names = [o.name for o in full.options]
+    if option not in names:
+        raise SessionError(
+            f"{rule_file}: no option `{option}`; the options are {', '.join(names) or 'none'}"
+        )
+    index = names.index(option)
+    target = full.options[index]
+    flat = AgentSpec(
+        "neural",
+        (),
+        (),
+        tuple(str(a) for a in target.actions),
+        (),
+        size,
+        full.action_count,
+        target.actions,
+        target.hidden,
+    )
+    torch.manual_seed(seed)
+    learner = Agent(flat, program, CompileOptions())
+    trainer = OptionPPO(learner, env, config)
+    trainer.start(seed)
+    rows: list[dict] = []
+    run(trainer, rows.append)
+    whole = Agent(full, program, CompileOptions())
+    _copy_into_option(learner, whole, index)
+    save_option(whole, index, output)
+    recent = [r["success"] for r in rows[-5:] if r["success"] == r["success"]]
+    success = sum(recent) / len(recent) if recent else float("nan")
+    return (
+        f"pretrained `{option}` on goal={goal} for {trainer.steps:,} steps; "
+        f"recent success {success:.0%}; wrote {output}"
+    )
+
+
+def _copy_into_option(flat: Agent, whole: Agent, index: int) -> None:
+    """The flat learner's actor and critic become option `index`'s actor and critic."""
+    with torch.no_grad():
+        for source, part in ((flat.meta.actor, whole.actors), (flat.meta_critic, whole.critics)):
+            linears = [m for m in source if isinstance(m, torch.nn.Linear)]
+            params = part.parameters_of(index)
+            weights, biases = params[: len(linears)], params[len(linears) :]
+            for linear, weight, bias in zip(linears, weights, biases, strict=True):
+                weight.copy_(linear.weight.T)
+                bias.copy_(linear.bias)
+        whole.obs_norm.load_state_dict(flat.obs_norm.state_dict())

@@ -1,0 +1,259 @@
+"""A training session on disk: the run directory, checkpoints, metrics and resume.
+
+A run directory holds `config.toml` (resolved), the rule file, `metrics.csv`, and
+`checkpoints/latest.pt` and `best.pt`, written atomically (temporary file, then rename)
+in a `torch.load(weights_only=True)`-safe format: tensors, numbers and strings only.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import shutil
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+import nudge_dsl.envs  # noqa: F401  (registers the environments)
+from nudge_dsl import ast
+from nudge_dsl.compiler import CompileOptions, lower_file
+from nudge_dsl.runtime.agent import Agent, AgentError, describe
+
+from . import config as configuration
+from .config import TrainConfig
+from .optionppo import OptionPPO, TrainingError, run
+
+CHECKPOINT_FORMAT = 1
+
+
+class SessionError(RuntimeError):
+    """A run cannot start or resume; the message names the file at fault."""
+
+
+@dataclass
+class Session:
+    directory: Path
+    rule_file: Path
+    config: TrainConfig
+    trainer: OptionPPO
+    env_keywords: dict
+    best_success: float = -1.0
+
+    @property
+    def checkpoints(self) -> Path:
+        return self.directory / "checkpoints"
+
+
+def environment_keywords(program, overrides: dict | None = None) -> dict:
+    decl = program.program.of_kind(ast.EnvDecl)
+    keywords = {k.name: _plain(k.value) for k in decl[0].keywords} if decl else {}
+    return keywords | (overrides or {})
+
+
+def _plain(value):
+    if isinstance(value, tuple):
+        return tuple(_plain(v) for v in value)
+    return getattr(value, "value", value)
+
+
+def make_vector_env(program, count: int, keywords: dict):
+    info = program.environment
+    if info.gym_id is None:
+        raise SessionError(f"{program.source.name}: environment `{info.name}` has no gymnasium id")
+    mode = "vector_entry_point" if gym.spec(info.gym_id).vector_entry_point else "sync"
+    return gym.make_vec(info.gym_id, num_envs=count, vectorization_mode=mode, **keywords)
+
+
+def build(rule_file: Path, config: TrainConfig, directory: Path, env_overrides=None) -> Session:
+    """Check and compile the rule file, build the agent and the environments."""
+    try:
+        program = lower_file(str(rule_file))
+    except Exception as error:
+        if hasattr(error, "diagnostics"):
+            raise
+        raise SessionError(str(error)) from None
+    keywords = environment_keywords(program, env_overrides)
+    env = make_vector_env(program, config.num_envs, keywords)
+    size = int(np.prod(env.single_observation_space.shape))
+    try:
+        spec = describe(program, config.meta, size)
+        agent = Agent(spec, program, CompileOptions())
+    except AgentError as error:
+        raise SessionError(str(error)) from None
+    torch.manual_seed(config.seed)
+    trainer = OptionPPO(agent, env, config)
+    return Session(directory, rule_file, config, trainer, keywords)
+
+
+def create(rule_file: Path, config: TrainConfig, out: Path | None, env_overrides=None) -> Session:
+    name = f"{rule_file.stem}-{config.meta}-seed{config.seed}-{time.strftime('%Y%m%d-%H%M%S')}"
+    directory = (out or Path("runs")) / name
+    try:
+        (directory / "checkpoints").mkdir(parents=True, exist_ok=False)
+    except OSError as error:
+        raise SessionError(
+            f"cannot create the run directory {directory}: {error.strerror}"
+        ) from None
+    session = build(rule_file, config, directory, env_overrides)
+    shutil.copy(rule_file, directory / rule_file.name)
+    environment = "".join(
+        f"{key} = {configuration.toml_value(value)}\n"
+        for key, value in session.env_keywords.items()
+    )
+    (directory / "config.toml").write_text(
+        configuration.to_toml(config) + "\n[environment]\n" + environment, encoding="utf-8"
+    )
+    session.trainer.start(config.seed)
+    return session
+
+
+def resume(directory: Path, total_steps: int | None = None) -> Session:
+    rule_files = [p for p in directory.glob("*.pl")]
+    config_path = directory / "config.toml"
+    latest = directory / "checkpoints" / "latest.pt"
+    if not rule_files or not config_path.is_file():
+        raise SessionError(f"{directory} is not a run directory (no rule file or config.toml)")
+    if not latest.is_file():
+        raise SessionError(f"{directory}: no checkpoint to resume from ({latest} is missing)")
+    import tomllib
+
+    data = tomllib.loads(config_path.read_text(encoding="utf-8"))
+    env_keywords = {
+        k: tuple(v) if isinstance(v, list) else v for k, v in data.pop("environment", {}).items()
+    }
+    config = configuration._apply(TrainConfig(), configuration._flatten(data), str(config_path))
+    if total_steps is not None:
+        config = configuration._apply(config, {"total_steps": total_steps}, "--steps")
+    session = build(rule_files[0], config, directory, env_keywords)
+    load_checkpoint(session, latest)
+    return session
+
+
+# --- checkpoints --------------------------------------------------------------------------
+
+
+def checkpoint_state(session: Session) -> dict:
+    trainer = session.trainer
+    env = trainer.env.unwrapped if hasattr(trainer.env, "unwrapped") else trainer.env
+    return {
+        "format": CHECKPOINT_FORMAT,
+        "agent": trainer.agent.state_dict(),
+        "optimizer": trainer.optimizer.state_dict(),
+        "reward_norm": trainer.reward_norm.state_dict(),
+        "progress": {
+            "update": trainer.update,
+            "steps": trainer.steps,
+            "best": session.best_success,
+        },
+        "rollout": {
+            "obs": trainer.obs,
+            "choice": trainer.choice,
+            "needs_decision": trainer.needs_decision,
+            "resetting": trainer.resetting,
+            "discounted": trainer.discounted,
+            "episode_return": torch.from_numpy(trainer.episode_return),
+            "episode_length": torch.from_numpy(trainer.episode_length),
+            "arc_length": torch.from_numpy(trainer.arc_length),
+        },
+        "env": env.state_dict() if hasattr(env, "state_dict") else {},
+        "torch_rng": torch.get_rng_state(),
+    }
+
+
+def save_checkpoint(session: Session, name: str) -> Path:
+    path = session.checkpoints / name
+    temporary = path.with_suffix(".tmp")
+    torch.save(checkpoint_state(session), temporary)
+    temporary.replace(path)  # atomic: a crash never leaves half a checkpoint
+    return path
+
+
+def load_checkpoint(session: Session, path: Path) -> None:
+    try:
+        state = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as error:
+        raise SessionError(
+            f"{path} is not a readable checkpoint ({type(error).__name__})"
+        ) from None
+    if not isinstance(state, dict) or state.get("format") != CHECKPOINT_FORMAT:
+        raise SessionError(f"{path} is not a nudge-dsl checkpoint of format {CHECKPOINT_FORMAT}")
+    trainer = session.trainer
+    try:
+        trainer.agent.load_state_dict(state["agent"])
+        trainer.optimizer.load_state_dict(state["optimizer"])
+    except (RuntimeError, ValueError, KeyError) as error:
+        first_line = str(error).splitlines()[0]
+        raise SessionError(
+            f"{path} does not match the agent of {session.rule_file.name}: {first_line}"
+        ) from None
+    trainer.reward_norm.load_state_dict(state["reward_norm"])
+    trainer.update = int(state["progress"]["update"])
+    trainer.steps = int(state["progress"]["steps"])
+    session.best_success = float(state["progress"]["best"])
+    rollout = state["rollout"]
+    trainer.obs, trainer.choice = rollout["obs"], rollout["choice"]
+    trainer.needs_decision, trainer.resetting = rollout["needs_decision"], rollout["resetting"]
+    trainer.discounted = rollout["discounted"]
+    trainer.episode_return = rollout["episode_return"].numpy().copy()
+    trainer.episode_length = rollout["episode_length"].numpy().copy()
+    trainer.arc_length = rollout["arc_length"].numpy().copy()
+    env = trainer.env.unwrapped if hasattr(trainer.env, "unwrapped") else trainer.env
+    if state["env"] and hasattr(env, "load_state_dict"):
+        env.load_state_dict(state["env"])
+    else:  # an environment without saved state starts fresh episodes
+        trainer.start(session.config.seed + trainer.update)
+    torch.set_rng_state(state["torch_rng"])
+
+
+# --- the loop ---------------------------------------------------------------------------
+
+
+def train(session: Session, on_update: Callable[[dict], None] | None = None) -> list[dict]:
+    """Train to the budget, writing metrics and checkpoints; returns the metric rows."""
+    rows: list[dict] = []
+    metrics_path = session.directory / "metrics.csv"
+    writer_state: dict = {}
+
+    def record(row: dict) -> None:
+        rows.append(row)
+        new = not metrics_path.exists() or metrics_path.stat().st_size == 0
+        with metrics_path.open("a", newline="", encoding="utf-8") as handle:
+            fields = writer_state.setdefault("fields", list(row))
+            writer = csv.DictWriter(handle, fieldnames=fields, extrasaction="ignore")
+            if new:
+                writer.writeheader()
+            writer.writerow(row)
+        success = row.get("success", math.nan)
+        if not math.isnan(success) and success > session.best_success:
+            session.best_success = success
+            save_checkpoint(session, "best.pt")
+        if session.trainer.update % session.config.checkpoint_every == 0:
+            save_checkpoint(session, "latest.pt")
+        if on_update is not None:
+            on_update(row)
+
+    try:
+        run(session.trainer, record)
+    except TrainingError as error:
+        latest = session.checkpoints / "latest.pt"
+        kept = f"; the last good checkpoint is {latest}" if latest.exists() else ""
+        raise TrainingError(f"{error}{kept}") from None
+    save_checkpoint(session, "latest.pt")
+    return rows
+
+
+def learned_rules(session: Session) -> str:
+    """The rule file with its learned weights (default semantics), or a note for neural."""
+    from nudge_dsl.reports import weighted_program
+    from nudge_dsl.runtime.policies import LogicPolicy
+
+    meta = session.trainer.agent.meta
+    if not isinstance(meta, LogicPolicy):
+        return "neural meta policy: no rules to print"
+    program = meta.program.program.program
+    return weighted_program(program, meta.program.rule_weights.tolist())
