@@ -135,20 +135,18 @@ class Agent(nn.Module):
         if spec.options:
             count, hidden = len(spec.options), spec.options[0].hidden
             width = len(spec.options[0].actions)
-            self.actors = OptionMLPs(count, size, hidden, width)
-            self.critics = OptionMLPs(count, size, hidden, 1)
-            self.terminators = OptionMLPs(count, size, hidden, 1)
+            # actors, critics and terminators of all options: 3K nets of one shape
+            self.nets = OptionMLPs(len(OPTION_PARTS) * count, size, hidden, width)
             actions = torch.tensor([o.actions for o in spec.options], dtype=torch.long)
             self.register_buffer("option_actions", actions, False)
             for index, option in enumerate(spec.options):
                 if option.checkpoint:
                     self.load_option(index, option.checkpoint)
                 for part in option.frozen:
-                    for parameter in self.option_part(part).parameters_of(index):
-                        parameter.requires_grad_(False)
+                    self.nets.freeze(self.net_index(part, index))
 
-    def option_part(self, part: str) -> OptionMLPs:
-        return {"actor": self.actors, "critic": self.critics, "terminator": self.terminators}[part]
+    def net_index(self, part: str, option: int) -> int:
+        return OPTION_PARTS.index(part) * len(self.spec.options) + option
 
     # --- evaluation -------------------------------------------------------------------
 
@@ -162,19 +160,17 @@ class Agent(nn.Module):
 
     def option_outputs(self, obs: torch.Tensor):
         """Every option on every observation: logits (B, K, A), values (B, K), β (B, K)."""
-        x = self.obs_norm(obs)
-        logits = self.actors(x)
-        values = self.critics(x).squeeze(-1)
-        beta = torch.sigmoid(self.terminators(x).squeeze(-1))
-        return logits, values, beta
+        out = self.nets(self.obs_norm(obs))
+        k = len(self.spec.options)
+        return out[:, :k], out[:, k : 2 * k, 0], torch.sigmoid(out[:, 2 * k :, 0])
 
     # --- option checkpoints -----------------------------------------------------------
 
     def option_state(self, index: int) -> dict[str, torch.Tensor]:
         state = {}
         for part in OPTION_PARTS:
-            for i, parameter in enumerate(self.option_part(part).parameters_of(index)):
-                state[f"{part}.{i}"] = parameter.detach().clone()
+            for i, tensor in enumerate(self.nets.slices_of(self.net_index(part, index))):
+                state[f"{part}.{i}"] = tensor.detach().clone()
         state["obs_norm.mean"] = self.obs_norm.mean.clone()
         state["obs_norm.var"] = self.obs_norm.var.clone()
         return state
@@ -190,7 +186,7 @@ class Agent(nn.Module):
                 f"option `{option}`: {path} is not a readable checkpoint ({error})"
             ) from None
         for part in OPTION_PARTS:
-            for i, parameter in enumerate(self.option_part(part).parameters_of(index)):
+            for i, parameter in enumerate(self.nets.slices_of(self.net_index(part, index))):
                 tensor = state.get(f"{part}.{i}")
                 if tensor is None or tensor.shape != parameter.shape:
                     raise AgentError(

@@ -21,36 +21,43 @@ def mlp(inputs: int, hidden: tuple[int, ...], outputs: int) -> nn.Sequential:
 class OptionMLPs(nn.Module):
     """K MLPs of one shape evaluated together: (B, inputs) → (B, K, outputs).
 
-    Each option keeps its own parameters (so each can be frozen or loaded alone); the
-    forward stacks them and runs one batched matrix product per layer.
+    Each layer is one (K, in, out) parameter, so all options run as one batched matrix
+    product per layer; an option is frozen by masking its slice of the gradient.
     """
 
     def __init__(self, count: int, inputs: int, hidden: tuple[int, ...], outputs: int) -> None:
         super().__init__()
         sizes = (inputs, *hidden, outputs)
-        self.weights = nn.ParameterList()
-        self.biases = nn.ParameterList()
+        self.weights, self.biases = nn.ParameterList(), nn.ParameterList()
         for a, b in itertools.pairwise(sizes):
-            for _ in range(count):
-                layer = nn.Linear(a, b)
-                self.weights.append(nn.Parameter(layer.weight.detach().T.clone()))
-                self.biases.append(nn.Parameter(layer.bias.detach().clone()))
-        self.count, self.layers = count, len(sizes) - 1
+            layers = [nn.Linear(a, b) for _ in range(count)]
+            self.weights.append(nn.Parameter(torch.stack([m.weight.detach().T for m in layers])))
+            self.biases.append(nn.Parameter(torch.stack([m.bias.detach() for m in layers])))
+        self.count = count
+        self.register_buffer("trainable", torch.ones(count), persistent=False)
 
-    def parameters_of(self, option: int) -> list[nn.Parameter]:
-        picks = [layer * self.count + option for layer in range(self.layers)]
-        return [self.weights[i] for i in picks] + [self.biases[i] for i in picks]
+    def freeze(self, option: int) -> None:
+        if self.trainable.all():  # the first frozen option: mask gradients from now on
+            for weight, bias in zip(self.weights, self.biases, strict=True):
+                weight.register_hook(lambda grad: grad * self.trainable.view(-1, 1, 1))
+                bias.register_hook(lambda grad: grad * self.trainable.view(-1, 1))
+        self.trainable[option] = 0.0
+        if not self.trainable.any():
+            for parameter in self.parameters():
+                parameter.requires_grad_(False)
+
+    def slices_of(self, option: int) -> list[torch.Tensor]:
+        """Views of one option's weights then biases, layer by layer."""
+        return [w[option] for w in self.weights] + [b[option] for b in self.biases]
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        out = x.unsqueeze(1).expand(-1, self.count, -1)  # (B, K, in)
-        for layer in range(self.layers):
-            span = range(layer * self.count, (layer + 1) * self.count)
-            weight = torch.stack([self.weights[i] for i in span])  # (K, in, out)
-            bias = torch.stack([self.biases[i] for i in span])  # (K, out)
-            out = torch.einsum("bki,kio->bko", out, weight) + bias
-            if layer < self.layers - 1:
-                out = torch.tanh(out)
-        return out
+        first = self.weights[0]  # (K, in, out): one GEMM covers every net's first layer
+        count, inputs, width = first.shape
+        out = (x @ first.permute(1, 0, 2).reshape(inputs, count * width)).view(-1, count, width)
+        out = (out + self.biases[0]).transpose(0, 1)  # (K, B, width)
+        for weight, bias in zip(self.weights[1:], self.biases[1:], strict=True):
+            out = torch.bmm(torch.tanh(out), weight) + bias[:, None, :]
+        return out.transpose(0, 1)  # (B, K, out)
 
 
 class RunningNorm(nn.Module):
@@ -63,6 +70,16 @@ class RunningNorm(nn.Module):
         self.register_buffer("var", torch.ones(shape, dtype=torch.float64))
         self.register_buffer("count", torch.tensor(1e-4, dtype=torch.float64))
         self.clip = clip
+        self._refresh()
+
+    def _refresh(self) -> None:
+        """float32 copies for the forward, so it converts nothing per call."""
+        self._shift = self.mean.float()
+        self._scale = torch.rsqrt(self.var + 1e-8).float()
+
+    def _load_from_state_dict(self, *args, **kwargs) -> None:
+        super()._load_from_state_dict(*args, **kwargs)
+        self._refresh()
 
     @torch.no_grad()
     def update(self, x: torch.Tensor) -> None:
@@ -70,14 +87,14 @@ class RunningNorm(nn.Module):
         batch_mean, batch_var, n = x.mean(0), x.var(0, unbiased=False), x.shape[0]
         delta, total = batch_mean - self.mean, self.count + n
         self.mean += delta * n / total
-        self.var = (
-            self.var * self.count + batch_var * n + delta**2 * self.count * n / total
-        ) / total
-        self.count = total
+        self.var.copy_(
+            (self.var * self.count + batch_var * n + delta**2 * self.count * n / total) / total
+        )
+        self.count.fill_(float(total))
+        self._refresh()
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        scaled = (x - self.mean.to(x.dtype)) / torch.sqrt(self.var.to(x.dtype) + 1e-8)
-        return scaled.clamp(-self.clip, self.clip)
+        return ((x - self._shift) * self._scale).clamp(-self.clip, self.clip)
 
     def scale(self, x: torch.Tensor) -> torch.Tensor:
         """Divide by the running standard deviation only (for rewards)."""

@@ -27,7 +27,7 @@ class Role:
 @dataclass(frozen=True)
 class TrainConfig:
     total_steps: int = 300_000
-    num_envs: int = 32
+    num_envs: int = 64
     steps_per_update: int = 512
     epochs: int = 6
     batch_size: int = 256

@@ -70,7 +70,7 @@ class OptionPPO:
         self.device = torch.device(config.device)
         self.reward_norm = RunningNorm(())
         self.options = len(agent.spec.options)
-        self.optimizer = torch.optim.Adam(self._parameter_groups(), eps=1e-5)
+        self.optimizer = torch.optim.Adam(self._parameter_groups(), eps=1e-5, fused=True)
         self.base_rates = [group["lr"] for group in self.optimizer.param_groups]
         self.update = 0
         self.steps = 0
@@ -104,14 +104,9 @@ class OptionPPO:
             },
         ]
         if self.options:
-            parts = [
-                *agent.actors.parameters(),
-                *agent.critics.parameters(),
-                *agent.terminators.parameters(),
-            ]
-            groups.append(
-                {"params": parts, "role": config.option, "lr": config.option.learning_rate}
-            )
+            parts = list(agent.nets.parameters())
+            option = config.option
+            groups.append({"params": parts, "role": option, "lr": option.learning_rate})
         for group in groups:
             group["params"] = [p for p in group["params"] if p.requires_grad]
         return [g for g in groups if g["params"]]
@@ -324,35 +319,34 @@ class OptionPPO:
                 - role.entropy * dist.entropy().mean()
             )
         if acting is not None and len(acting["obs"]):
-            opt = config.option
-            logits, values, _ = agent.option_outputs(acting["obs"])
-            rows = torch.arange(len(acting["obs"]))
+            opt, count = config.option, len(acting["obs"])
+            both = torch.cat([acting["obs"], ending["obs"]])  # one pass for s_t and s_{t+1}
+            logits, values, betas = agent.option_outputs(both)
+            rows = torch.arange(count)
             dist = Categorical(logits=logits[rows, acting["option"]])
-            advantage = (
-                losses.normalized(acting["advantage"])
-                if config.normalize_advantages
-                else acting["advantage"]
-            )
+            advantage = acting["advantage"]
+            if config.normalize_advantages:
+                advantage = losses.normalized(advantage)
+            value = values[rows, acting["option"]]
             terms["option"] = (
                 losses.policy_loss(
                     dist.log_prob(acting["action"]), acting["logp"], advantage, opt.clip
                 )
-                + opt.value * ((values[rows, acting["option"]] - acting["target"]) ** 2).mean()
+                + opt.value * ((value - acting["target"]) ** 2).mean()
                 - opt.entropy * dist.entropy().mean()
             )
-        if ending is not None and len(ending["obs"]):
-            _, _, beta = agent.option_outputs(ending["obs"])
-            beta = beta[torch.arange(len(ending["obs"])), ending["option"]]
-            terms["terminator"] = (
-                losses.terminator_loss(
-                    beta,
-                    ending["beta"],
-                    ending["advantage"],
-                    config.termination_regularizer,
-                    config.option.clip,
+            if len(ending["obs"]):
+                beta = betas[count:][torch.arange(len(ending["obs"])), ending["option"]]
+                terms["terminator"] = (
+                    losses.terminator_loss(
+                        beta,
+                        ending["beta"],
+                        ending["advantage"],
+                        config.termination_regularizer,
+                        opt.clip,
+                    )
+                    - config.termination_entropy * losses.bernoulli_entropy(beta).mean()
                 )
-                - config.termination_entropy * losses.bernoulli_entropy(beta).mean()
-            )
         return terms
 
     def _decay_learning_rates(self) -> None:

@@ -72,11 +72,13 @@ def pretrain(
 def _copy_into_option(flat: Agent, whole: Agent, index: int) -> None:
     """The flat learner's actor and critic become option `index`'s actor and critic."""
     with torch.no_grad():
-        for source, part in ((flat.meta.actor, whole.actors), (flat.meta_critic, whole.critics)):
+        for source, part in ((flat.meta.actor, "actor"), (flat.meta_critic, "critic")):
             linears = [m for m in source if isinstance(m, torch.nn.Linear)]
-            params = part.parameters_of(index)
+            params = whole.nets.slices_of(whole.net_index(part, index))
             weights, biases = params[: len(linears)], params[len(linears) :]
             for linear, weight, bias in zip(linears, weights, biases, strict=True):
-                weight.copy_(linear.weight.T)
-                bias.copy_(linear.bias)
+                weight.zero_()
+                bias.zero_()
+                weight[:, : linear.weight.shape[0]] = linear.weight.T  # a critic fills column 0
+                bias[: linear.bias.shape[0]] = linear.bias
         whole.obs_norm.load_state_dict(flat.obs_norm.state_dict())
