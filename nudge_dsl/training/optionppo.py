@@ -94,19 +94,21 @@ class OptionPPO:
         groups = [
             {
                 "params": list(agent.meta.parameters()),
-                "role": meta_role,
+                "half_life": meta_role.half_life,
                 "lr": meta_role.learning_rate,
             },
             {
                 "params": list(agent.meta_critic.parameters()),
-                "role": meta_role,
+                "half_life": meta_role.half_life,
                 "lr": meta_role.learning_rate,
             },
         ]
         if self.options:
             parts = list(agent.nets.parameters())
             option = config.option
-            groups.append({"params": parts, "role": option, "lr": option.learning_rate})
+            groups.append(
+                {"params": parts, "half_life": option.half_life, "lr": option.learning_rate}
+            )
         for group in groups:
             group["params"] = [p for p in group["params"] if p.requires_grad]
         return [g for g in groups if g["params"]]
@@ -287,7 +289,7 @@ class OptionPPO:
                 if not torch.isfinite(loss):
                     bad = [name for name, value in terms.items() if not torch.isfinite(value)]
                     raise TrainingError(
-                        f"the {', '.join(bad)} loss became {float(loss)} "
+                        f"the {', '.join(bad)} loss became {float(loss.detach())} "
                         f"at update {self.update + 1}"
                     )
                 self.optimizer.zero_grad()
@@ -352,7 +354,7 @@ class OptionPPO:
     def _decay_learning_rates(self) -> None:
         progress = self.update / self.config.updates
         for group, base in zip(self.optimizer.param_groups, self.base_rates, strict=True):
-            group["lr"] = base * 0.5 ** (progress / group["role"].half_life)
+            group["lr"] = base * 0.5 ** (progress / group["half_life"])
 
     # --- reporting ----------------------------------------------------------------------
 

@@ -80,12 +80,12 @@ def build(rule_file: Path, config: TrainConfig, directory: Path, env_overrides=N
     keywords = environment_keywords(program, env_overrides)
     env = make_vector_env(program, config.num_envs, keywords)
     size = int(np.prod(env.single_observation_space.shape))
+    torch.manual_seed(config.seed)  # before the agent, so its initial weights are seeded too
     try:
         spec = describe(program, config.meta, size)
         agent = Agent(spec, program, CompileOptions())
     except AgentError as error:
         raise SessionError(str(error)) from None
-    torch.manual_seed(config.seed)
     trainer = OptionPPO(agent, env, config)
     return Session(directory, rule_file, config, trainer, keywords)
 

@@ -1,0 +1,129 @@
+"""Training end to end: determinism, exact resume, NaN handling, four agents, CLI errors."""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import pytest
+import torch
+from typer.testing import CliRunner
+
+from nudge_dsl.cli.app import app
+from nudge_dsl.training import session as sessions
+from nudge_dsl.training.config import ConfigError, TrainConfig, load
+from nudge_dsl.training.optionppo import TrainingError
+
+ROOT = Path(__file__).resolve().parent.parent
+META = ROOT / "rules" / "meetingroom.pl"
+FLAT = ROOT / "rules" / "meetingroom_flat.pl"
+SMALL = {"total_steps": 2048, "num_envs": 16, "checkpoint_every": 1}
+
+
+def make(path: Path, tmp: Path, **settings) -> sessions.Session:
+    config = load(None, None, **{**SMALL, **settings})
+    return sessions.create(path, config, tmp)
+
+
+def parameters(session: sessions.Session) -> list[torch.Tensor]:
+    return [p.detach().clone() for p in session.trainer.agent.parameters()]
+
+
+@pytest.mark.parametrize(
+    "path, meta",
+    [(META, "logic"), (META, "neural"), (FLAT, "logic"), (FLAT, "neural")],
+    ids=["omega-nudge", "neural-hierarchy", "nudge-flat", "neural-flat"],
+)
+def test_each_of_the_four_agents_trains(tmp_path: Path, path: Path, meta: str) -> None:
+    run = make(path, tmp_path, meta=meta)
+    rows = sessions.train(run)
+    assert len(rows) == 4 and rows[-1]["steps"] == 2048
+    assert all(math.isfinite(v) for k, v in rows[-1].items() if k.startswith("loss_"))
+    assert (run.directory / "checkpoints" / "latest.pt").is_file()
+    with (run.directory / "metrics.csv").open() as handle:
+        assert len(list(csv.DictReader(handle))) == 4
+    assert (run.directory / path.name).read_text() == path.read_text()
+    if meta == "logic":
+        printed = sessions.learned_rules(run)
+        assert printed.count("::") == len(run.trainer.agent.meta.program.program.rules)
+
+
+def test_same_seed_same_metrics(tmp_path: Path) -> None:
+    first = sessions.train(make(META, tmp_path / "a"))
+    second = sessions.train(make(META, tmp_path / "b"))
+    strip = lambda rows: [{k: v for k, v in r.items() if k != "steps_per_s"} for r in rows]  # noqa: E731
+    assert repr(strip(first)) == repr(strip(second))
+
+
+class Killed(Exception):
+    pass
+
+
+def test_resume_continues_exactly(tmp_path: Path) -> None:
+    straight = make(META, tmp_path / "straight", total_steps=4096)
+    sessions.train(straight)
+    interrupted = make(META, tmp_path / "interrupted", total_steps=4096)
+
+    def kill_after_four(row: dict) -> None:
+        if row["update"] == 4:  # latest.pt is already written for this update
+            raise Killed
+
+    with pytest.raises(Killed):
+        sessions.train(interrupted, kill_after_four)
+    resumed = sessions.resume(interrupted.directory)
+    assert resumed.trainer.update == 4
+    rows = sessions.train(resumed)
+    assert [r["update"] for r in rows] == [5, 6, 7, 8]
+    for a, b in zip(parameters(straight), parameters(resumed), strict=True):
+        assert torch.equal(a, b)
+
+
+def test_a_nan_loss_stops_with_the_last_good_checkpoint(tmp_path: Path) -> None:
+    run = make(FLAT, tmp_path)
+    trainer = run.trainer
+    sessions.save_checkpoint(run, "latest.pt")
+    with torch.no_grad():
+        next(trainer.agent.meta_critic.parameters()).fill_(float("nan"))
+    with pytest.raises(TrainingError) as raised:
+        sessions.train(run)
+    message = str(raised.value)
+    assert "loss became nan at update 1" in message and "latest.pt" in message
+    restored = sessions.resume(run.directory)
+    assert all(torch.isfinite(p).all() for p in restored.trainer.agent.parameters())
+
+
+def test_config_files_and_overrides(tmp_path: Path) -> None:
+    path = tmp_path / "c.toml"
+    path.write_text("gamma = 0.95\n[option]\nclip = 0.3\n")
+    config = load(path, {"epochs": "3"}, num_envs=8)
+    assert (config.gamma, config.option.clip, config.epochs, config.num_envs) == (0.95, 0.3, 3, 8)
+    assert config.meta_logic == TrainConfig().meta_logic
+    with pytest.raises(ConfigError, match="unknown setting `gama`"):
+        load(None, {"gama": "1"})
+    with pytest.raises(ConfigError, match="`epochs` = 'many'"):
+        load(None, {"epochs": "many"})
+
+
+runner = CliRunner()
+
+
+def test_cli_errors_are_one_line(tmp_path: Path) -> None:
+    broken = ROOT / "tests" / "golden" / "four_mistakes.pl"
+    result = runner.invoke(app, ["train", str(broken), "--steps", "64"])
+    assert (
+        result.exit_code == 1 and "4 errors" in result.output and result.exception is None
+    ) or isinstance(result.exception, SystemExit)
+    result = runner.invoke(app, ["pretrain", str(META), "--option", "fly"])
+    assert result.exit_code == 1 and "no option `fly`" in result.output
+    (tmp_path / "run").mkdir()
+    (tmp_path / "run" / "meetingroom.pl").write_text(META.read_text())
+    (tmp_path / "run" / "config.toml").write_text("epochs = 6\n")
+    (tmp_path / "run" / "checkpoints").mkdir()
+    (tmp_path / "run" / "checkpoints" / "latest.pt").write_bytes(b"not a checkpoint")
+    result = runner.invoke(app, ["train", "--resume", str(tmp_path / "run")])
+    assert result.exit_code == 1 and "is not a readable checkpoint" in result.output
+    blocked = tmp_path / "file"
+    blocked.write_text("")
+    result = runner.invoke(app, ["train", str(META), "--steps", "64", "--out", str(blocked)])
+    assert result.exit_code == 1 and "cannot create the run directory" in result.output

@@ -1,0 +1,76 @@
+"""SMDP targets, GAEO and the PPO losses against hand-computed values."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from nudge_dsl.training.advantages import option_advantages, smdp_targets
+from nudge_dsl.training.losses import clipped, terminator_loss
+
+
+def column(*values, dtype=torch.float32):
+    return torch.tensor(values, dtype=dtype).unsqueeze(1)
+
+
+def flags(*values):
+    return torch.tensor(values, dtype=torch.bool).unsqueeze(1)
+
+
+def targets(values, arc_ends, terminated=(0, 0, 0), truncated=(0, 0, 0), valid=(1, 1, 1), lam=0.0):
+    return (
+        smdp_targets(
+            column(1, 1, 1),
+            column(*values),
+            flags(*arc_ends),
+            flags(*terminated),
+            flags(*truncated),
+            flags(*valid),
+            gamma=0.5,
+            lam=lam,
+        )
+        .squeeze(1)
+        .tolist()
+    )
+
+
+def test_an_option_arc_discounts_inside_it() -> None:
+    # decision at t0, the option runs t0–t1; a new arc at t2
+    assert targets([1, 2, 10, 4], [0, 1, 1]) == [4.0, 6.0, 3.0]  # Z0 = 1 + γ·1 + γ²·10
+
+
+def test_lambda_mixes_the_next_arcs_target() -> None:
+    assert targets([1, 2, 10, 4], [0, 1, 1], lam=1.0) == [2.25, 2.5, 3.0]
+
+
+def test_termination_cuts_and_truncation_bootstraps() -> None:
+    assert targets([1, 2, 10, 4], [0, 1, 1], terminated=[0, 1, 0]) == [1.5, 1.0, 3.0]
+    assert targets([1, 2, 10, 4], [0, 1, 1], truncated=[0, 1, 0], lam=1.0) == [4.0, 6.0, 3.0]
+
+
+def test_the_autoreset_transition_is_masked() -> None:
+    assert targets([1, 2, 10, 4], [1, 1, 1], truncated=[1, 0, 0], valid=[1, 0, 1])[1] == 0.0
+
+
+@pytest.mark.parametrize("lam, expected", [(0.0, [1.125, 3.0]), (1.0, [2.625, 3.0])])
+def test_gaeo_uses_the_value_upon_arrival(lam, expected) -> None:
+    advantage = option_advantages(
+        rewards=column(1, 2),
+        option_values=column(0.5, 1.0),
+        next_option_values=column(1.0, 3.0),
+        next_meta_values=column(2.0, 4.0),
+        next_beta=column(0.25, 1.0),
+        continues=flags(1, 0),
+        terminated=flags(0, 0),
+        valid=flags(1, 1),
+        gamma=0.5,
+        lam=lam,
+    )
+    assert advantage.squeeze(1).tolist() == expected  # U0 = 0.75·1 + 0.25·2 = 1.25
+
+
+def test_clipped_surrogate_and_terminator_loss() -> None:
+    ratio, advantage = torch.tensor([0.5, 1.5]), torch.tensor([1.0, 1.0])
+    assert clipped(ratio, advantage, 0.2).tolist() == pytest.approx([0.5, 1.2])
+    loss = terminator_loss(torch.tensor([0.6]), torch.tensor([0.5]), torch.tensor([0.1]), -0.2, 0.2)
+    assert float(loss) == pytest.approx(-0.12)  # ratio 1.2, −(A + ξ) = 0.1
