@@ -240,6 +240,9 @@ def train(
     resume: Annotated[
         Path | None, typer.Option(file_okay=False, help="Continue this run directory.")
     ] = None,
+    eval_episodes: Annotated[
+        int, typer.Option(min=0, help="Evaluate on this many fresh episodes at the end.")
+    ] = 0,
 ) -> None:
     """Train the agent a rule file declares with option-PPO; print the learned rules.
 
@@ -279,6 +282,8 @@ def train(
         typer.echo(f"error: {error}", err=True)
         raise typer.Exit(1) from None
     typer.echo(sessions.learned_rules(run))
+    if eval_episodes:
+        typer.echo(f"evaluation: {sessions.evaluate_run(run, eval_episodes)}")
 
 
 def _split_setting(item: str) -> tuple[str, str]:

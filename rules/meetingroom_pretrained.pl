@@ -1,6 +1,7 @@
 % ω-NUDGE for MeetingRoom with pretrained options (thesis §4.2): to_target and
-% to_elevator were trained alone on single-floor sub-tasks and keep their actor and
-% critic frozen; their terminators and the switch_floor option learn from scratch.
+% to_elevator were trained alone on single-floor sub-tasks and keep their actor
+% frozen; their critics (whose sub-task values are on another reward scale) and
+% terminators adapt, and the switch_floor option learns from scratch.
 % Reproduce the checkpoints with:
 %   nudge pretrain rules/meetingroom.pl --option to_target --goal target \
 %       --steps 400000 -o rules/pretrained/to_target.pt
@@ -18,9 +19,9 @@
 :- valuation in_elevator(agent).
 
 :- option to_target(agent) over [north, east, south, west, next, prev]
-    with checkpoint = "pretrained/to_target.pt", frozen = [actor, critic].
+    with checkpoint = "pretrained/to_target.pt", frozen = [actor].
 :- option to_elevator(agent) over [north, east, south, west, next, prev]
-    with checkpoint = "pretrained/to_elevator.pt", frozen = [actor, critic].
+    with checkpoint = "pretrained/to_elevator.pt", frozen = [actor].
 :- option switch_floor(agent) over [north, east, south, west, next, prev]
     with hidden = [16, 16].
 

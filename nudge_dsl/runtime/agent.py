@@ -117,7 +117,13 @@ def describe(program: TypedProgram, meta: str, observation_size: int) -> AgentSp
 
 
 class Agent(nn.Module):
-    def __init__(self, spec: AgentSpec, program: TypedProgram, compile_options: CompileOptions):
+    def __init__(
+        self,
+        spec: AgentSpec,
+        program: TypedProgram,
+        compile_options: CompileOptions,
+        load_checkpoints: bool = True,
+    ):
         super().__init__()
         self.spec = spec
         size = spec.observation_size
@@ -140,7 +146,7 @@ class Agent(nn.Module):
             actions = torch.tensor([o.actions for o in spec.options], dtype=torch.long)
             self.register_buffer("option_actions", actions, False)
             for index, option in enumerate(spec.options):
-                if option.checkpoint:
+                if option.checkpoint and load_checkpoints:
                     self.load_option(index, option.checkpoint)
                 for part in option.frozen:
                     self.nets.freeze(self.net_index(part, index))

@@ -69,7 +69,9 @@ def make_vector_env(program, count: int, keywords: dict):
     return gym.make_vec(info.gym_id, num_envs=count, vectorization_mode=mode, **keywords)
 
 
-def build(rule_file: Path, config: TrainConfig, directory: Path, env_overrides=None) -> Session:
+def build(
+    rule_file: Path, config: TrainConfig, directory: Path, env_overrides=None, resuming=False
+) -> Session:
     """Check and compile the rule file, build the agent and the environments."""
     try:
         program = lower_file(str(rule_file))
@@ -83,7 +85,7 @@ def build(rule_file: Path, config: TrainConfig, directory: Path, env_overrides=N
     torch.manual_seed(config.seed)  # before the agent, so its initial weights are seeded too
     try:
         spec = describe(program, config.meta, size)
-        agent = Agent(spec, program, CompileOptions())
+        agent = Agent(spec, program, CompileOptions(), load_checkpoints=not resuming)
     except AgentError as error:
         raise SessionError(str(error)) from None
     trainer = OptionPPO(agent, env, config)
@@ -129,7 +131,8 @@ def resume(directory: Path, total_steps: int | None = None) -> Session:
     config = configuration._apply(TrainConfig(), configuration._flatten(data), str(config_path))
     if total_steps is not None:
         config = configuration._apply(config, {"total_steps": total_steps}, "--steps")
-    session = build(rule_files[0], config, directory, env_keywords)
+    # the run checkpoint holds every weight, so option checkpoints are not read again
+    session = build(rule_files[0], config, directory, env_keywords, resuming=True)
     load_checkpoint(session, latest)
     return session
 
@@ -257,3 +260,12 @@ def learned_rules(session: Session) -> str:
         return "neural meta policy: no rules to print"
     program = meta.program.program.program
     return weighted_program(program, meta.program.rule_weights.tolist())
+
+
+def evaluate_run(session: Session, episodes: int = 200, seed: int = 10_000):
+    """Success over `episodes` fresh episodes of the run's environment."""
+    from .evaluate import evaluate
+
+    program = lower_file(str(session.rule_file))
+    env = make_vector_env(program, episodes, session.env_keywords)
+    return evaluate(session.trainer.agent, env, episodes, seed)

@@ -1,0 +1,134 @@
+"""End-to-end training steps per second on MeetingRoom 1×4, side by side in one run:
+ω-NUDGE, NUDGE flat and neural flat PPO (this toolkit), and Stable-Baselines3 PPO
+(MLP 64×64, the thesis's update schedule: 512 steps per update, batches of 256, 6
+epochs) on the same vector environment. Needs the `bench` extra (stable-baselines3).
+
+    python benchmarks/train_throughput.py [--steps 60000] [--envs 64]
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from nudge_dsl.envs.meetingroom.vector import MeetingRoomVector
+from nudge_dsl.training import session as sessions
+from nudge_dsl.training.config import load
+
+ROOT = Path(__file__).resolve().parent.parent
+THESIS = {"n_buildings": 1, "n_floors": 4}
+
+
+def ours(rule_file: str, meta: str, steps: int, envs: int, folder: Path) -> float:
+    config = load(None, None, total_steps=steps, num_envs=envs, meta=meta, checkpoint_every=10**9)
+    run = sessions.create(ROOT / rule_file, config, folder)
+    start = time.perf_counter()
+    sessions.train(run)
+    return run.trainer.steps / (time.perf_counter() - start)
+
+
+def stable_baselines(steps: int, envs: int) -> float:
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecEnv
+
+    class Adapter(VecEnv):
+        """MeetingRoomVector under SB3's API (same-step autoreset, terminal_observation)."""
+
+        def __init__(self, count: int) -> None:
+            self.env = MeetingRoomVector(count, **THESIS)
+            super().__init__(count, self.env.single_observation_space, self.env.single_action_space)
+
+        def reset(self):
+            return self.env.reset(seed=0)[0]
+
+        def step_async(self, actions) -> None:
+            self.actions = np.asarray(actions)
+
+        def step_wait(self):
+            obs, reward, terminated, truncated, _ = self.env.step(self.actions)
+            done = terminated | truncated
+            infos = [{} for _ in range(self.num_envs)]
+            if done.any():
+                rows = np.flatnonzero(done)
+                for i in rows:
+                    infos[i]["terminal_observation"] = obs[i].copy()
+                    infos[i]["TimeLimit.truncated"] = bool(truncated[i])
+                self.env._batch.reset_rows(rows)  # SB3 expects the reset in the same step
+                self.env._autoreset[rows] = False
+                obs = self.env._batch.observe()
+            return obs, reward.astype(np.float32), done, infos
+
+        def close(self) -> None: ...
+        def get_attr(self, name, indices=None):
+            return [None] * self.num_envs
+
+        def set_attr(self, name, value, indices=None) -> None: ...
+        def env_method(self, name, *args, indices=None, **kwargs):
+            return [None] * self.num_envs
+
+        def env_is_wrapped(self, wrapper, indices=None):
+            return [False] * self.num_envs
+
+    env = Adapter(envs)
+    model = PPO(
+        "MlpPolicy",
+        env,
+        n_steps=max(1, 512 // envs),
+        batch_size=256,
+        n_epochs=6,
+        learning_rate=0.002,
+        gamma=0.9,
+        gae_lambda=0.0,
+        ent_coef=0.1,
+        vf_coef=0.05,
+        policy_kwargs={"net_arch": [64, 64]},
+        device="cpu",
+        verbose=0,
+        seed=0,
+    )
+    start = time.perf_counter()
+    model.learn(total_timesteps=steps)
+    return steps / (time.perf_counter() - start)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=60_000)
+    parser.add_argument("--envs", type=int, default=64)
+    args = parser.parse_args()
+    torch.set_num_threads(1)  # the same for every contender; small nets gain nothing from two
+    with tempfile.TemporaryDirectory() as folder:
+        rows = [
+            (
+                "ω-NUDGE (rules/meetingroom.pl)",
+                ours("rules/meetingroom.pl", "logic", args.steps, args.envs, Path(folder)),
+            ),
+            (
+                "NUDGE flat (meetingroom_flat.pl)",
+                ours("rules/meetingroom_flat.pl", "logic", args.steps, args.envs, Path(folder)),
+            ),
+            (
+                "neural flat PPO (MLP 64)",
+                ours("rules/meetingroom_flat.pl", "neural", args.steps, args.envs, Path(folder)),
+            ),
+        ]
+    try:
+        baseline = stable_baselines(args.steps, args.envs)
+        rows.append(("Stable-Baselines3 PPO (MLP 64)", baseline))
+    except ImportError:
+        baseline = None
+        print("stable-baselines3 is not installed: pip install 'nudge-dsl[bench]'")
+    print(f"MeetingRoom 1x4, {args.envs} envs, {args.steps:,} steps each, 512/256/6, 1 thread")
+    print(f"{'agent':<36} {'steps/s':>10} {'vs SB3':>8}")
+    for name, rate in rows:
+        ratio = f"{rate / baseline:>7.1f}×" if baseline else ""
+        print(f"{name:<36} {rate:>10,.0f} {ratio}")
+
+
+if __name__ == "__main__":
+    main()
