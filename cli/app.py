@@ -284,6 +284,7 @@ def train(
     typer.echo(sessions.learned_rules(run))
     if eval_episodes:
         typer.echo(f"evaluation: {sessions.evaluate_run(run, eval_episodes)}")
+        typer.echo(f"evaluation: {sessions.evaluate_run(run, eval_episodes, greedy=True)}")
 
 
 def _split_setting(item: str) -> tuple[str, str]:

@@ -1,7 +1,9 @@
 """Evaluating a trained agent: its success rate over fresh episodes.
 
-Each of `episodes` environments runs its first episode to the end (the agent samples
-its choices as in training); success means reaching the goal before truncation.
+Each of `episodes` environments runs its first episode to the end; success means
+reaching the goal before truncation. The agent samples its choices as in training, or,
+with `greedy`, takes the most probable meta choice and action (terminations are still
+sampled, since β is a probability of stopping).
 """
 
 from __future__ import annotations
@@ -22,15 +24,18 @@ class Evaluation:
     mean_return: float
     mean_length: float
 
+    greedy: bool = False
+
     def __str__(self) -> str:
+        how = "greedy" if self.greedy else "sampled"
         return (
-            f"{self.episodes} episodes: success {self.success_rate:.1%}, "
+            f"{self.episodes} episodes ({how}): success {self.success_rate:.1%}, "
             f"return {self.mean_return:.3f}, length {self.mean_length:.1f}"
         )
 
 
 @torch.no_grad()
-def evaluate(agent: Agent, env, episodes: int, seed: int) -> Evaluation:
+def evaluate(agent: Agent, env, episodes: int, seed: int, greedy: bool = False) -> Evaluation:
     """`env` is a vector env of `episodes` environments."""
     obs = torch.as_tensor(env.reset(seed=seed)[0])
     n = episodes
@@ -41,11 +46,13 @@ def evaluate(agent: Agent, env, episodes: int, seed: int) -> Evaluation:
     choice = torch.zeros(n, dtype=torch.long)
     needs = torch.ones(n, dtype=torch.bool)
     while not finished.all():
-        sampled = agent.meta_distribution(obs).sample()
+        meta = agent.meta_distribution(obs)
+        sampled = meta.probs.argmax(dim=1) if greedy else meta.sample()
         choice = torch.where(needs, sampled, choice)
         if agent.spec.options:
             logits, _, _ = agent.option_outputs(obs)
-            local = Categorical(logits=logits[rows, choice]).sample()
+            acting = Categorical(logits=logits[rows, choice])
+            local = acting.probs.argmax(dim=1) if greedy else acting.sample()
             action = agent.option_actions[choice, local]
         else:
             action = agent.choice_actions[choice]
@@ -60,4 +67,5 @@ def evaluate(agent: Agent, env, episodes: int, seed: int) -> Evaluation:
         if agent.spec.options:
             _, _, beta = agent.option_outputs(obs)
             needs = (torch.rand(n) < beta[rows, choice]) | torch.as_tensor(done)
-    return Evaluation(n, float(success.mean()), float(returns.mean()), float(lengths.mean()))
+    rate, mean_return = float(success.mean()), float(returns.mean())
+    return Evaluation(n, rate, mean_return, float(lengths.mean()), greedy)

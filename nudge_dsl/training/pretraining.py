@@ -1,8 +1,9 @@
 """Pretraining one option alone on its sub-task (thesis §3.1, §4.2).
 
 The option's intra-option actor and critic are trained as a flat PPO agent over the
-option's own choices, in the environment with `goal` set to the sub-task and (by
-default) a single floor; the checkpoint holds the option's actor, critic and (still
+option's own choices (the options' hyperparameters, with a learning-rate half-life of
+half the run), in the environment with `goal` set to the sub-task and (by default) a
+single floor; the checkpoint holds the option's actor, critic and (still
 initial) terminator, ready for `checkpoint = "..."` in the rule file.
 """
 
@@ -27,7 +28,9 @@ def pretrain(
     program = lower_file(str(rule_file))
     keywords = environment_keywords(program, {"goal": goal, "n_floors": floors})
     config = TrainConfig(total_steps=steps, meta="neural", seed=seed)
-    config = replace(config, meta_neural=config.option)  # the option's own hyperparameters
+    # the option's own hyperparameters, but a half-life of half the run: the joint-training
+    # 10% would leave a solo run at a 2^-10 learning rate for most of its budget
+    config = replace(config, meta_neural=replace(config.option, half_life=0.5))
     env = make_vector_env(program, config.num_envs, keywords)
     size = int(env.single_observation_space.shape[0])
     try:

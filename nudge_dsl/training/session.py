@@ -262,10 +262,10 @@ def learned_rules(session: Session) -> str:
     return weighted_program(program, meta.program.rule_weights.tolist())
 
 
-def evaluate_run(session: Session, episodes: int = 200, seed: int = 10_000):
+def evaluate_run(session: Session, episodes: int = 200, seed: int = 10_000, greedy=False):
     """Success over `episodes` fresh episodes of the run's environment."""
     from .evaluate import evaluate
 
     program = lower_file(str(session.rule_file))
     env = make_vector_env(program, episodes, session.env_keywords)
-    return evaluate(session.trainer.agent, env, episodes, seed)
+    return evaluate(session.trainer.agent, env, episodes, seed, greedy)
