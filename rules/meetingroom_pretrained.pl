@@ -4,9 +4,9 @@
 % terminators adapt, and the switch_floor option learns from scratch.
 % Reproduce the checkpoints with:
 %   nudge pretrain rules/meetingroom.pl --option to_target --goal target \
-%       --steps 400000 -o rules/pretrained/to_target.pt
+%       --steps 2000000 -o rules/pretrained/to_target.pt
 %   nudge pretrain rules/meetingroom.pl --option to_elevator --goal elevator \
-%       --steps 400000 -o rules/pretrained/to_elevator.pt
+%       --steps 2000000 -o rules/pretrained/to_elevator.pt
 
 :- env meetingroom with n_buildings = 1, n_floors = 4, max_steps = 100.
 

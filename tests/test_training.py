@@ -127,3 +127,38 @@ def test_cli_errors_are_one_line(tmp_path: Path) -> None:
     blocked.write_text("")
     result = runner.invoke(app, ["train", str(META), "--steps", "64", "--out", str(blocked)])
     assert result.exit_code == 1 and "cannot create the run directory" in result.output
+
+
+def test_pretrained_rule_file_loads_its_options(tmp_path: Path) -> None:
+    path = ROOT / "rules" / "meetingroom_pretrained.pl"
+    run = make(path, tmp_path)
+    agent = run.trainer.agent
+    saved = torch.load(ROOT / "rules" / "pretrained" / "to_target.pt", weights_only=True)
+    assert torch.equal(agent.option_state(0)["actor.0"], saved["actor.0"])
+    assert agent.nets.trainable.tolist() == [0, 0, 1, 1, 1, 1, 1, 1, 1]  # two actors frozen
+    before = agent.option_state(0)["actor.0"].clone()
+    sessions.train(run)
+    assert torch.equal(agent.option_state(0)["actor.0"], before)  # frozen stays frozen
+    assert not torch.equal(agent.option_state(0)["critic.0"], saved["critic.0"])
+
+
+def test_a_mismatched_option_checkpoint_is_named(tmp_path: Path) -> None:
+    (tmp_path / "small.pt").write_bytes(b"")
+    torch.save({"actor.0": torch.zeros(2, 2)}, tmp_path / "small.pt")
+    text = (
+        (ROOT / "rules" / "meetingroom.pl")
+        .read_text()
+        .replace(
+            "with hidden = [16, 16].\n:- option to_elevator",
+            'with hidden = [16, 16], checkpoint = "small.pt".\n:- option to_elevator',
+        )
+    )
+    (tmp_path / "rules.pl").write_text(text)
+    result = runner.invoke(
+        app, ["train", str(tmp_path / "rules.pl"), "--steps", "64", "--out", str(tmp_path)]
+    )
+    assert result.exit_code == 1
+    assert (
+        "option `to_target`: " in result.output
+        and "does not match the option's shape" in result.output
+    )
