@@ -71,8 +71,12 @@ def test_resume_continues_exactly(tmp_path: Path) -> None:
 
     with pytest.raises(Killed):
         sessions.train(interrupted, kill_after_four)
+    with (interrupted.directory / "metrics.csv").open("a") as handle:
+        handle.write("5,2560,1.0\n")  # a row logged after the checkpoint, before the kill
     resumed = sessions.resume(interrupted.directory)
     assert resumed.trainer.update == 4
+    with (interrupted.directory / "metrics.csv").open() as handle:
+        assert [row["update"] for row in csv.DictReader(handle)] == ["1", "2", "3", "4"]
     rows = sessions.train(resumed)
     assert [r["update"] for r in rows] == [5, 6, 7, 8]
     for a, b in zip(parameters(straight), parameters(resumed), strict=True):

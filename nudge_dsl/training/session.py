@@ -134,7 +134,17 @@ def resume(directory: Path, total_steps: int | None = None) -> Session:
     # the run checkpoint holds every weight, so option checkpoints are not read again
     session = build(rule_files[0], config, directory, env_keywords, resuming=True)
     load_checkpoint(session, latest)
+    _trim_metrics(directory / "metrics.csv", session.trainer.update)
     return session
+
+
+def _trim_metrics(path: Path, update: int) -> None:
+    """Drop rows logged after the checkpoint (a kill between checkpoints): they rerun."""
+    if not path.is_file():
+        return
+    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    kept = lines[:1] + [line for line in lines[1:] if int(line.split(",", 1)[0]) <= update]
+    path.write_text("".join(kept), encoding="utf-8")
 
 
 # --- checkpoints --------------------------------------------------------------------------
