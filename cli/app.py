@@ -226,7 +226,9 @@ def train(
     steps: Annotated[int | None, typer.Option(min=1, help="Environment steps in all.")] = None,
     envs: Annotated[int | None, typer.Option(min=1, help="Parallel environments.")] = None,
     seed: Annotated[int | None, typer.Option(help="Random seed.")] = None,
-    device: Annotated[str, typer.Option(help="`auto`, `cpu` or `cuda`.")] = "cpu",
+    device: Annotated[
+        str, typer.Option(help="`cpu` (or `auto`, which is the CPU: CUDA training is not built).")
+    ] = "cpu",
     out: Annotated[Path | None, typer.Option(help="Folder for run directories.")] = None,
     config: Annotated[
         Path | None, typer.Option(exists=True, dir_okay=False, help="A TOML config file.")
@@ -255,8 +257,12 @@ def train(
 
     if (file is None) == (resume is None):
         raise typer.BadParameter("give a rule file, or --resume RUN_DIR (not both)")
-    if device == "auto":
-        device = "cuda" if __import__("torch").cuda.is_available() else "cpu"
+    if device not in ("auto", "cpu"):
+        raise typer.BadParameter(
+            f"`{device}`: training runs on the CPU only for now; use --device cpu",
+            param_hint="--device",
+        )
+    device = "cpu"
     try:
         if resume is not None:
             run = sessions.resume(resume, steps)

@@ -56,6 +56,8 @@ class TrainConfig:
             problems.append("gamma must lie in (0, 1] and gae_lambda in [0, 1]")
         if self.meta not in ("logic", "neural"):
             problems.append("meta must be `logic` or `neural`")
+        if self.device != "cpu":
+            problems.append("device must be `cpu`: training on CUDA is not built yet")
         if problems:
             raise ConfigError("; ".join(problems))
 
