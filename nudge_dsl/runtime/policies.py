@@ -43,7 +43,8 @@ class LogicPolicy(nn.Module):
         heads = self.head_values(obs) + self.floor
         mass = torch.zeros(obs.shape[0], self.choices, dtype=heads.dtype, device=obs.device)
         mass = mass.index_add(1, self.head_target, heads)
-        return Categorical(probs=mass / mass.sum(dim=1, keepdim=True))
+        # valid by construction: skip the simplex check torch would run on every call
+        return Categorical(probs=mass / mass.sum(dim=1, keepdim=True), validate_args=False)
 
 
 class NeuralPolicy(nn.Module):
@@ -54,4 +55,4 @@ class NeuralPolicy(nn.Module):
         self.actor = mlp(inputs, hidden, choices)
 
     def distribution(self, obs: torch.Tensor) -> Categorical:
-        return Categorical(logits=self.actor(obs))
+        return Categorical(logits=self.actor(obs), validate_args=False)

@@ -51,7 +51,7 @@ def evaluate(agent: Agent, env, episodes: int, seed: int, greedy: bool = False) 
         choice = torch.where(needs, sampled, choice)
         if agent.spec.options:
             logits, _, _ = agent.option_outputs(obs)
-            acting = Categorical(logits=logits[rows, choice])
+            acting = Categorical(logits=logits[rows, choice], validate_args=False)
             local = acting.probs.argmax(dim=1) if greedy else acting.sample()
             action = agent.option_actions[choice, local]
         else:

@@ -146,7 +146,7 @@ class OptionPPO:
             record["meta_value"].append(agent.meta_value(obs))
             if self.options:
                 logits, values, _ = outputs
-                acting = Categorical(logits=logits[self.rows, choice])
+                acting = Categorical(logits=logits[self.rows, choice], validate_args=False)
                 local = acting.sample()
                 action = agent.option_actions[choice, local]
                 record["option_logp"].append(acting.log_prob(local))
@@ -325,7 +325,7 @@ class OptionPPO:
             both = torch.cat([acting["obs"], ending["obs"]])  # one pass for s_t and s_{t+1}
             logits, values, betas = agent.option_outputs(both)
             rows = torch.arange(count)
-            dist = Categorical(logits=logits[rows, acting["option"]])
+            dist = Categorical(logits=logits[rows, acting["option"]], validate_args=False)
             advantage = acting["advantage"]
             if config.normalize_advantages:
                 advantage = losses.normalized(advantage)
