@@ -166,3 +166,10 @@ def test_a_mismatched_option_checkpoint_is_named(tmp_path: Path) -> None:
         "option `to_target`: " in result.output
         and "does not match the option's shape" in result.output
     )
+
+
+def test_an_environment_named_by_its_class_trains(tmp_path: Path) -> None:
+    run = make(ROOT / "examples" / "custom_env" / "corridor.pl", tmp_path, total_steps=1024)
+    rows = sessions.train(run)
+    assert rows[-1]["steps"] == 1024
+    assert sessions.evaluate_run(run, 20).episodes == 20

@@ -63,6 +63,9 @@ def _plain(value):
 
 def make_vector_env(program, count: int, keywords: dict):
     info = program.environment
+    if info.gym_id is None and info.factory is not None:  # a class named in the rule file
+        factory = info.factory
+        return gym.vector.SyncVectorEnv([lambda: factory(**keywords) for _ in range(count)])
     if info.gym_id is None:
         raise SessionError(f"{program.source.name}: environment `{info.name}` has no gymnasium id")
     mode = "vector_entry_point" if gym.spec(info.gym_id).vector_entry_point else "sync"
