@@ -29,19 +29,11 @@ class CompileError(Exception):
 
 
 @dataclass(frozen=True)
-class Predicate:
+class Predicate(ast.Typed):
     name: str
     kind: str  # "valuation", "action", "option" or "derived"
     arg_types: tuple[str, ...]
     span: Span
-
-    @property
-    def arity(self) -> int:
-        return len(self.arg_types)
-
-    @property
-    def indicator(self) -> str:
-        return f"{self.name}/{self.arity}"
 
 
 @dataclass(frozen=True)

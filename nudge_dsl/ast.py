@@ -90,14 +90,11 @@ class Name:
     span: Span = _span()
 
 
-@dataclass(frozen=True)
-class Signature:
-    """`name(type, ...)`: a predicate and the types of its arguments."""
+class Typed:
+    """`arity` and Prolog's `name/arity` for anything with a `name` and `arg_types`."""
 
     name: str
-    arg_types: tuple[Name, ...] = ()
-    span: Span = _span()
-    name_span: Span = _span()
+    arg_types: tuple
 
     @property
     def arity(self) -> int:
@@ -106,6 +103,16 @@ class Signature:
     @property
     def indicator(self) -> str:
         return f"{self.name}/{self.arity}"
+
+
+@dataclass(frozen=True)
+class Signature(Typed):
+    """`name(type, ...)`: a predicate and the types of its arguments."""
+
+    name: str
+    arg_types: tuple[Name, ...] = ()
+    span: Span = _span()
+    name_span: Span = _span()
 
 
 Value = int | float | str | bool | Name | tuple["Value", ...]

@@ -30,7 +30,7 @@ OPTION_KEYWORDS = ("hidden", "checkpoint", "frozen")
 
 
 @dataclass(frozen=True)
-class PredicateSymbol:
+class PredicateSymbol(ast.Typed):
     """What the checker learned of a predicate: its kind, argument types and where it is."""
 
     name: str
@@ -38,14 +38,6 @@ class PredicateSymbol:
     arg_types: tuple[str | None, ...]
     span: Span
     declaration: ast.Declaration | None = None
-
-    @property
-    def arity(self) -> int:
-        return len(self.arg_types)
-
-    @property
-    def indicator(self) -> str:
-        return f"{self.name}/{self.arity}"
 
 
 @dataclass(frozen=True)
