@@ -67,7 +67,6 @@ class Statistics:
 class OptionPPO:
     def __init__(self, agent: Agent, env, config: TrainConfig) -> None:
         self.agent, self.env, self.config = agent, env, config
-        self.device = torch.device(config.device)
         self.reward_norm = RunningNorm(())
         self.options = len(agent.spec.options)
         self.optimizer = torch.optim.Adam(self._parameter_groups(), eps=1e-5, fused=True)
@@ -169,11 +168,11 @@ class OptionPPO:
                 ended = (torch.rand(n) < beta) | done
                 record["next_option_value"].append(next_values[self.rows, choice])
                 record["next_beta"].append(beta)
-            else:
-                ended = torch.ones(n, dtype=torch.bool)
+            else:  # flat: every step is a decision
+                ended, beta = torch.ones(n, dtype=torch.bool), torch.ones(n)
                 record["next_option_value"].append(torch.zeros(n))
-                record["next_beta"].append(torch.ones(n))
-            self._count(valid, choice, ended, reward, done, terminated, record.get("next_beta")[-1])
+                record["next_beta"].append(beta)
+            self._count(valid, choice, ended, reward, done, terminated, beta)
             self.discounted = self.discounted * config.gamma * (~done) + reward
             if config.normalize_rewards:
                 self.reward_norm.update(self.discounted[valid])
