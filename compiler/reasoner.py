@@ -157,7 +157,10 @@ class TensorProgram(nn.Module):
         return torch.cat(blocks, dim=1)
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        values = self.initial_values(obs)
+        return self.reason(self.initial_values(obs))
+
+    def reason(self, values: torch.Tensor) -> torch.Tensor:
+        """Forward chaining from V0; V0 depends on no parameter, so callers may cache it."""
         if self.options.semantics == "nsfr":
             return self._nsfr_forward(values)
         weights = self.rule_weights.to(values.dtype)

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import torch
 from torch import nn
+from torch.distributions import Categorical
 
 from nudge_dsl import ast
 from nudge_dsl.compiler import CompileOptions, TensorProgram, TypedProgram
@@ -17,6 +18,11 @@ from .networks import OptionMLPs, RunningNorm, mlp
 from .policies import LogicPolicy, NeuralPolicy
 
 OPTION_PARTS = ("actor", "critic", "terminator")
+
+
+def sampler(logits: torch.Tensor) -> Categorical:
+    """A categorical for sampling; logits come normalised, so skip torch's checks."""
+    return Categorical(logits=logits, validate_args=False)
 
 
 class AgentError(ValueError):
@@ -156,19 +162,42 @@ class Agent(nn.Module):
 
     # --- evaluation -------------------------------------------------------------------
 
-    def meta_distribution(self, obs: torch.Tensor):
+    def features(self, obs: torch.Tensor) -> torch.Tensor:
+        """The normalised observation every neural part reads; compute it once per batch."""
+        return self.obs_norm(obs)
+
+    def meta_inputs(self, obs: torch.Tensor) -> torch.Tensor:
+        """What the meta policy reads: V0 for a logic policy, the raw observation otherwise."""
+        return self.meta.inputs(obs)
+
+    def meta_log_probs(self, inputs: torch.Tensor) -> torch.Tensor:
+        """(B, choices) log-probabilities from `meta_inputs`."""
         if isinstance(self.meta, LogicPolicy):
-            return self.meta.distribution(obs)  # the logic reads raw observations
-        return self.meta.distribution(self.obs_norm(obs))
+            return self.meta.log_probs(inputs)  # the logic reads raw observations
+        return self.meta.log_probs(self.obs_norm(inputs))
 
-    def meta_value(self, obs: torch.Tensor) -> torch.Tensor:
-        return self.meta_critic(self.obs_norm(obs)).squeeze(-1)
+    def meta_distribution(self, obs: torch.Tensor) -> Categorical:
+        return sampler(self.meta_log_probs(self.meta_inputs(obs)))
 
-    def option_outputs(self, obs: torch.Tensor):
+    def meta_value(self, features: torch.Tensor) -> torch.Tensor:
+        return self.meta_critic(features).squeeze(-1)
+
+    def option_outputs(self, features: torch.Tensor):
         """Every option on every observation: logits (B, K, A), values (B, K), β (B, K)."""
-        out = self.nets(self.obs_norm(obs))
+        out = self.nets(features)
         k = len(self.spec.options)
         return out[:, :k], out[:, k : 2 * k, 0], torch.sigmoid(out[:, 2 * k :, 0])
+
+    def acting_outputs(self, features: torch.Tensor):
+        """Actors and critics only: logits (B, K, A), values (B, K)."""
+        k = len(self.spec.options)
+        out = self.nets(features, slice(0, 2 * k))
+        return out[:, :k], out[:, k:, 0]
+
+    def terminations(self, features: torch.Tensor) -> torch.Tensor:
+        """Terminators only: β (B, K)."""
+        k = len(self.spec.options)
+        return torch.sigmoid(self.nets(features, slice(2 * k, 3 * k))[..., 0])
 
     # --- option checkpoints -----------------------------------------------------------
 

@@ -12,7 +12,6 @@ import math
 
 import torch
 from torch import nn
-from torch.distributions import Categorical
 
 from nudge_dsl.compiler import TensorProgram
 
@@ -33,18 +32,21 @@ class LogicPolicy(nn.Module):
         self.register_buffer("atom_head", torch.tensor(owner, dtype=torch.long), False)
         self.register_buffer("head_target", torch.tensor(targets, dtype=torch.long), False)
 
-    def head_values(self, obs: torch.Tensor) -> torch.Tensor:
+    def inputs(self, obs: torch.Tensor) -> torch.Tensor:
+        """V0, the valuation atoms: fixed functions of the observation, so rollouts keep them."""
+        return self.program.initial_values(obs)
+
+    def head_values(self, initial: torch.Tensor) -> torch.Tensor:
         """(B, heads): each head's value, summed over its ground atoms."""
-        values = self.program(obs)[:, self.columns]
-        total = torch.zeros(obs.shape[0], len(self.heads), dtype=values.dtype, device=obs.device)
+        values = self.program.reason(initial)[:, self.columns]
+        total = values.new_zeros(values.shape[0], len(self.heads))
         return total.index_add(1, self.atom_head, values)
 
-    def distribution(self, obs: torch.Tensor) -> Categorical:
-        heads = self.head_values(obs) + self.floor
-        mass = torch.zeros(obs.shape[0], self.choices, dtype=heads.dtype, device=obs.device)
-        mass = mass.index_add(1, self.head_target, heads)
-        # valid by construction: skip the simplex check torch would run on every call
-        return Categorical(probs=mass / mass.sum(dim=1, keepdim=True), validate_args=False)
+    def log_probs(self, initial: torch.Tensor) -> torch.Tensor:
+        """(B, choices) log-probabilities from V0 (see `inputs`)."""
+        heads = self.head_values(initial) + self.floor
+        mass = heads.new_zeros(heads.shape[0], self.choices).index_add(1, self.head_target, heads)
+        return mass.log() - mass.sum(dim=1, keepdim=True).log()
 
 
 class NeuralPolicy(nn.Module):
@@ -54,5 +56,8 @@ class NeuralPolicy(nn.Module):
         super().__init__()
         self.actor = mlp(inputs, hidden, choices)
 
-    def distribution(self, obs: torch.Tensor) -> Categorical:
-        return Categorical(logits=self.actor(obs), validate_args=False)
+    def inputs(self, obs: torch.Tensor) -> torch.Tensor:
+        return obs
+
+    def log_probs(self, obs: torch.Tensor) -> torch.Tensor:
+        return torch.log_softmax(self.actor(obs), dim=1)

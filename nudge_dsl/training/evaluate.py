@@ -12,9 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import torch
-from torch.distributions import Categorical
 
-from nudge_dsl.runtime.agent import Agent
+from nudge_dsl.runtime.agent import Agent, sampler
 
 
 @dataclass(frozen=True)
@@ -47,12 +46,12 @@ def evaluate(agent: Agent, env, episodes: int, seed: int, greedy: bool = False) 
     needs = torch.ones(n, dtype=torch.bool)
     while not finished.all():
         meta = agent.meta_distribution(obs)
-        sampled = meta.probs.argmax(dim=1) if greedy else meta.sample()
+        sampled = meta.logits.argmax(dim=1) if greedy else meta.sample()
         choice = torch.where(needs, sampled, choice)
         if agent.spec.options:
-            logits, _, _ = agent.option_outputs(obs)
-            acting = Categorical(logits=logits[rows, choice], validate_args=False)
-            local = acting.probs.argmax(dim=1) if greedy else acting.sample()
+            logits, _, _ = agent.option_outputs(agent.features(obs))
+            acting = sampler(torch.log_softmax(logits[rows, choice], dim=1))
+            local = acting.logits.argmax(dim=1) if greedy else acting.sample()
             action = agent.option_actions[choice, local]
         else:
             action = agent.choice_actions[choice]
@@ -65,7 +64,7 @@ def evaluate(agent: Agent, env, episodes: int, seed: int, greedy: bool = False) 
         success |= live & terminated
         finished |= done
         if agent.spec.options:
-            _, _, beta = agent.option_outputs(obs)
+            _, _, beta = agent.option_outputs(agent.features(obs))
             needs = (torch.rand(n) < beta[rows, choice]) | torch.as_tensor(done)
     rate, mean_return = float(success.mean()), float(returns.mean())
     return Evaluation(n, rate, mean_return, float(lengths.mean()), greedy)

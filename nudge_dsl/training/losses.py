@@ -5,6 +5,12 @@ from __future__ import annotations
 import torch
 
 
+def chosen(log_probs: torch.Tensor, index: torch.Tensor):
+    """log π(index) and the entropy, per row, from (B, C) log-probabilities."""
+    entropy = -(log_probs.exp() * log_probs).sum(dim=1)
+    return log_probs.gather(1, index.unsqueeze(1)).squeeze(1), entropy
+
+
 def clipped(ratio: torch.Tensor, advantage: torch.Tensor, clip: float) -> torch.Tensor:
     """PPO(x, y) = min(x·y, clip(x, 1 − ε, 1 + ε)·y), per sample."""
     return torch.minimum(ratio * advantage, ratio.clamp(1 - clip, 1 + clip) * advantage)

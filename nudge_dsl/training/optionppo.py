@@ -17,9 +17,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import torch
-from torch.distributions import Categorical
 
-from nudge_dsl.runtime.agent import Agent
+from nudge_dsl.runtime.agent import Agent, sampler
 from nudge_dsl.runtime.networks import RunningNorm
 
 from . import advantages, losses
@@ -33,6 +32,7 @@ class TrainingError(RuntimeError):
 @dataclass
 class Rollout:
     obs: torch.Tensor  # (T, N, D)
+    meta_input: torch.Tensor  # (T, N, ·): what the meta policy read (V0 for a logic policy)
     next_obs: torch.Tensor  # (T, N, D): s_{t+1}, the final observation on episode end
     decision: torch.Tensor  # (T, N) bool: the meta policy chose at t
     choice: torch.Tensor  # (T, N): the meta choice in force at t
@@ -71,6 +71,7 @@ class OptionPPO:
         self.options = len(agent.spec.options)
         self.optimizer = torch.optim.Adam(self._parameter_groups(), eps=1e-5, fused=True)
         self.base_rates = [group["lr"] for group in self.optimizer.param_groups]
+        self.trainable = [p for group in self.optimizer.param_groups for p in group["params"]]
         self.update = 0
         self.steps = 0
         n = config.num_envs
@@ -132,20 +133,22 @@ class OptionPPO:
         config, agent = self.config, self.agent
         steps, n = config.rollout_length, config.num_envs
         record: dict[str, list[torch.Tensor]] = {name: [] for name in Rollout.__dataclass_fields__}
-        outputs = agent.option_outputs(self.obs) if self.options else None
+        features = agent.features(self.obs)
+        outputs = agent.option_outputs(features) if self.options else None
         for _ in range(steps):
             obs = self.obs
             valid = ~self.resetting
-            dist = agent.meta_distribution(obs)
+            meta_input = agent.meta_inputs(obs)
+            dist = sampler(agent.meta_log_probs(meta_input))
             sampled = dist.sample()
             self.stats.meta_entropy.append(float(dist.entropy().mean()))
             decide = self.needs_decision & valid
             choice = torch.where(self.needs_decision, sampled, self.choice)
             record["meta_logp"].append(dist.log_prob(choice))
-            record["meta_value"].append(agent.meta_value(obs))
+            record["meta_value"].append(agent.meta_value(features))
             if self.options:
                 logits, values, _ = outputs
-                acting = Categorical(logits=logits[self.rows, choice], validate_args=False)
+                acting = sampler(torch.log_softmax(logits[self.rows, choice], dim=1))
                 local = acting.sample()
                 action = agent.option_actions[choice, local]
                 record["option_logp"].append(acting.log_prob(local))
@@ -161,8 +164,9 @@ class OptionPPO:
             truncated = torch.as_tensor(truncated) & valid
             reward = torch.as_tensor(reward, dtype=torch.float64)
             done = terminated | truncated
+            features = agent.features(next_obs)
             if self.options:
-                outputs = agent.option_outputs(next_obs)
+                outputs = agent.option_outputs(features)
                 _, next_values, next_betas = outputs
                 beta = next_betas[self.rows, choice]
                 ended = (torch.rand(n) < beta) | done
@@ -179,6 +183,7 @@ class OptionPPO:
                 reward = self.reward_norm.scale(reward)
             for name, value in (
                 ("obs", obs),
+                ("meta_input", meta_input),
                 ("next_obs", next_obs),
                 ("decision", decide),
                 ("choice", choice),
@@ -194,7 +199,7 @@ class OptionPPO:
             self.needs_decision = ended | ~valid
             self.resetting = done
             self.obs = next_obs
-        record["meta_value"].append(agent.meta_value(self.obs))
+        record["meta_value"].append(agent.meta_value(features))
         self.steps += steps * n
         return Rollout(**{name: torch.stack(values) for name, values in record.items()})
 
@@ -226,6 +231,7 @@ class OptionPPO:
         valid = rollout.valid
         agent.obs_norm.update(rollout.obs[valid])
         with torch.no_grad():
+            features = agent.features(rollout.obs)  # with the updated normaliser
             arc_ends = rollout.option_ended | rollout.terminated | rollout.truncated
             targets = advantages.smdp_targets(
                 rollout.reward,
@@ -238,7 +244,8 @@ class OptionPPO:
                 config.gae_lambda,
             )
             meta = {
-                "obs": rollout.obs[rollout.decision],
+                "features": features[rollout.decision],
+                "input": rollout.meta_input[rollout.decision],
                 "choice": rollout.choice[rollout.decision],
                 "logp": rollout.meta_logp[rollout.decision],
                 "advantage": (targets - rollout.meta_value[:-1])[rollout.decision],
@@ -259,7 +266,7 @@ class OptionPPO:
                     config.gae_lambda,
                 )
                 acting = {
-                    "obs": rollout.obs[valid],
+                    "features": features[valid],
                     "option": rollout.choice[valid],
                     "action": rollout.option_action[valid],
                     "logp": rollout.option_logp[valid],
@@ -268,7 +275,7 @@ class OptionPPO:
                 }
                 stopping = valid & ~(rollout.terminated | rollout.truncated)
                 ending = {
-                    "obs": rollout.next_obs[stopping],
+                    "features": agent.features(rollout.next_obs[stopping]),
                     "option": rollout.choice[stopping],
                     "beta": rollout.next_beta[stopping],
                     "advantage": (rollout.next_option_value - rollout.meta_value[1:])[stopping],
@@ -277,7 +284,7 @@ class OptionPPO:
         chunks = max(1, config.steps_per_update // config.batch_size)
         totals: dict[str, float] = {}
         for _ in range(config.epochs):
-            orders = [torch.randperm(len(b["obs"])) for b in batches]
+            orders = [torch.randperm(len(b["features"])) for b in batches]
             for chunk in range(chunks):
                 parts = [
                     {k: v[order[chunk::chunks]] for k, v in batch.items()}
@@ -293,7 +300,7 @@ class OptionPPO:
                     )
                 self.optimizer.zero_grad()
                 loss.backward()
-                torch.nn.utils.clip_grad_norm_(agent.parameters(), config.max_grad_norm)
+                torch.nn.utils.clip_grad_norm_(self.trainable, config.max_grad_norm, foreach=True)
                 self.optimizer.step()
                 for name, value in terms.items():
                     share = float(value.detach()) / (config.epochs * chunks)
@@ -305,39 +312,36 @@ class OptionPPO:
         config, agent = self.config, self.agent
         role = config.meta_logic if agent.spec.meta == "logic" else config.meta_neural
         terms = {}
-        if len(meta["obs"]):
-            dist = agent.meta_distribution(meta["obs"])
+        if len(meta["features"]):
+            logp, entropy = losses.chosen(agent.meta_log_probs(meta["input"]), meta["choice"])
             advantage = (
                 losses.normalized(meta["advantage"])
                 if config.normalize_advantages
                 else meta["advantage"]
             )
             terms["meta"] = (
-                losses.policy_loss(
-                    dist.log_prob(meta["choice"]), meta["logp"], advantage, role.clip
-                )
-                + role.value * ((agent.meta_value(meta["obs"]) - meta["target"]) ** 2).mean()
-                - role.entropy * dist.entropy().mean()
+                losses.policy_loss(logp, meta["logp"], advantage, role.clip)
+                + role.value * ((agent.meta_value(meta["features"]) - meta["target"]) ** 2).mean()
+                - role.entropy * entropy.mean()
             )
-        if acting is not None and len(acting["obs"]):
-            opt, count = config.option, len(acting["obs"])
-            both = torch.cat([acting["obs"], ending["obs"]])  # one pass for s_t and s_{t+1}
-            logits, values, betas = agent.option_outputs(both)
+        if acting is not None and len(acting["features"]):
+            opt, count = config.option, len(acting["features"])
+            logits, values = agent.acting_outputs(acting["features"])
             rows = torch.arange(count)
-            dist = Categorical(logits=logits[rows, acting["option"]], validate_args=False)
+            log_probs = torch.log_softmax(logits[rows, acting["option"]], dim=1)
+            logp, entropy = losses.chosen(log_probs, acting["action"])
             advantage = acting["advantage"]
             if config.normalize_advantages:
                 advantage = losses.normalized(advantage)
             value = values[rows, acting["option"]]
             terms["option"] = (
-                losses.policy_loss(
-                    dist.log_prob(acting["action"]), acting["logp"], advantage, opt.clip
-                )
+                losses.policy_loss(logp, acting["logp"], advantage, opt.clip)
                 + opt.value * ((value - acting["target"]) ** 2).mean()
-                - opt.entropy * dist.entropy().mean()
+                - opt.entropy * entropy.mean()
             )
-            if len(ending["obs"]):
-                beta = betas[count:][torch.arange(len(ending["obs"])), ending["option"]]
+            if len(ending["features"]):
+                betas = agent.terminations(ending["features"])
+                beta = betas[torch.arange(len(betas)), ending["option"]]
                 terms["terminator"] = (
                     losses.terminator_loss(
                         beta,
