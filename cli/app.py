@@ -287,7 +287,8 @@ def train(
     except (configuration.ConfigError, sessions.SessionError, TrainingError) as error:
         typer.echo(f"error: {error}", err=True)
         raise typer.Exit(1) from None
-    typer.echo(sessions.learned_rules(run))
+    if run.config.meta == "logic":
+        typer.echo(sessions.learned_rules(run))
     if eval_episodes:
         typer.echo(f"evaluation: {sessions.evaluate_run(run, eval_episodes)}")
         typer.echo(f"evaluation: {sessions.evaluate_run(run, eval_episodes, greedy=True)}")
@@ -362,6 +363,98 @@ def pretrain(
         typer.echo(f"error: {error}", err=True)
         raise typer.Exit(1) from None
     typer.echo(result)
+
+
+# --- reading a run ------------------------------------------------------------------------
+
+RunDir = Annotated[
+    Path, typer.Argument(exists=True, file_okay=False, help="A run directory of `nudge train`.")
+]
+
+
+class Checkpoint(str, Enum):
+    best = "best"
+    latest = "latest"
+
+
+CheckpointOption = Annotated[
+    Checkpoint, typer.Option(help="`best` (highest training success) or `latest`.")
+]
+
+
+class RulesFormat(str, Enum):
+    pl = "pl"
+    json = "json"
+
+
+def _open_run(directory: Path, checkpoint: Checkpoint = Checkpoint.best):
+    """Open a run for reading, turning bad input into a one-line error and exit 1."""
+    from nudge_dsl.training import session as sessions
+
+    try:
+        return sessions.open_run(directory, checkpoint.value)
+    except compiler.CompileError as error:
+        typer.echo(render_text(list(error.diagnostics), 1), err=True)
+        raise typer.Exit(1) from None
+    except sessions.SessionError as error:
+        typer.echo(f"error: {error}", err=True)
+        raise typer.Exit(1) from None
+
+
+@app.command(epilog="Example: nudge rules runs/meetingroom-logic-seed0-... --min-weight 0.2")
+def rules(
+    run_dir: RunDir,
+    min_weight: Annotated[
+        float | None, typer.Option(min=0.0, max=1.0, help="Leave out rules below this weight.")
+    ] = None,
+    output_format: Annotated[
+        RulesFormat, typer.Option("--format", help="`pl`: a rule file; `json`: data.")
+    ] = RulesFormat.pl,
+    checkpoint: CheckpointOption = Checkpoint.latest,
+) -> None:
+    """Print the learned program: a valid rule file with each rule's learned weight."""
+    import json
+
+    from nudge_dsl.training import session as sessions
+
+    run = _open_run(run_dir, checkpoint)
+    try:
+        learned = sessions.learned_rules(run, min_weight, output_format is RulesFormat.json)
+    except sessions.SessionError as error:
+        typer.echo(f"error: {error}", err=True)
+        raise typer.Exit(1) from None
+    typer.echo(
+        json.dumps(learned, indent=2) if output_format is RulesFormat.json else learned, nl=False
+    )
+    if output_format is RulesFormat.json:
+        typer.echo()
+
+
+@app.command(
+    name="eval", epilog="Example: nudge eval runs/meetingroom-logic-seed0-... --episodes 200"
+)
+def evaluate(
+    run_dir: RunDir,
+    episodes: Annotated[int, typer.Option(min=1, help="Fresh evaluation episodes.")] = 200,
+    checkpoint: CheckpointOption = Checkpoint.best,
+    deterministic: Annotated[
+        bool, typer.Option(help="Take the most probable choice and action (β still sampled).")
+    ] = False,
+    seed: Annotated[int, typer.Option(help="Seed of the evaluation episodes.")] = 10_000,
+    output_format: FormatOption = OutputFormat.text,
+) -> None:
+    """Evaluate a run: return with a 95% interval, success, length, and option usage."""
+    import json
+
+    from nudge_dsl.reports.evaluation import evaluation_text
+    from nudge_dsl.training import session as sessions
+
+    run = _open_run(run_dir, checkpoint)
+    result = sessions.evaluate_run(run, episodes, seed, deterministic)
+    if output_format is OutputFormat.json:
+        typer.echo(json.dumps(result.as_dict(), indent=2))
+    else:
+        typer.echo(evaluation_text(result, checkpoint.value))
 
 
 def main() -> None:

@@ -1,19 +1,38 @@
-"""Evaluating a trained agent: its success rate over fresh episodes.
+"""Evaluating a trained agent on fresh episodes.
 
 Each of `episodes` environments runs its first episode to the end; success means
 reaching the goal before truncation. The agent samples its choices as in training, or,
 with `greedy`, takes the most probable meta choice and action (terminations are still
-sampled, since β is a probability of stopping).
+sampled, since β is a probability of stopping). A `chooser` replaces the trained meta
+policy (a distilled program, say); `watch` sees every meta decision the trained policy
+faces, for agreement counts.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import numpy as np
 import torch
 
 from nudge_dsl.runtime.agent import Agent, sampler
+
+Z_95 = 1.96
+
+# (observations, meta inputs) of the deciding rows → the choice index of each row
+Chooser = Callable[[torch.Tensor, torch.Tensor], torch.Tensor]
+# (observations, meta inputs, the trained policy's log-probabilities) of the deciding rows
+Watcher = Callable[[torch.Tensor, torch.Tensor, torch.Tensor], None]
+
+
+@dataclass(frozen=True)
+class OptionUsage:
+    name: str
+    share: float  # of all steps
+    mean_length: float  # steps per execution
+    termination_rate: float  # executions ended per step run
 
 
 @dataclass(frozen=True)
@@ -22,8 +41,10 @@ class Evaluation:
     success_rate: float
     mean_return: float
     mean_length: float
-
     greedy: bool = False
+    return_interval: float = math.nan  # half-width of the 95% interval of the mean return
+    meta_entropy: float = math.nan  # mean over meta decisions, in nats
+    options: tuple[OptionUsage, ...] = field(default=())
 
     def __str__(self) -> str:
         how = "greedy" if self.greedy else "sampled"
@@ -32,39 +53,104 @@ class Evaluation:
             f"return {self.mean_return:.3f}, length {self.mean_length:.1f}"
         )
 
+    def as_dict(self) -> dict:
+        """Plain data for JSON: undefined figures (an option never run) become None."""
+        return _defined(
+            {
+                "episodes": self.episodes,
+                "greedy": self.greedy,
+                "success_rate": self.success_rate,
+                "mean_return": self.mean_return,
+                "return_interval_95": self.return_interval,
+                "mean_length": self.mean_length,
+                "meta_entropy": self.meta_entropy,
+                "options": [vars(o) for o in self.options],
+            }
+        )
+
+
+def _defined(value):
+    if isinstance(value, float) and math.isnan(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _defined(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_defined(v) for v in value]
+    return value
+
 
 @torch.no_grad()
-def evaluate(agent: Agent, env, episodes: int, seed: int, greedy: bool = False) -> Evaluation:
+def evaluate(
+    agent: Agent,
+    env,
+    episodes: int,
+    seed: int,
+    greedy: bool = False,
+    chooser: Chooser | None = None,
+    watch: Watcher | None = None,
+) -> Evaluation:
     """`env` is a vector env of `episodes` environments."""
     obs = torch.as_tensor(env.reset(seed=seed)[0])
-    n = episodes
+    n, k = episodes, len(agent.spec.options)
     rows = torch.arange(n)
     finished = np.zeros(n, bool)
     success = np.zeros(n, bool)
     returns, lengths = np.zeros(n), np.zeros(n)
     choice = torch.zeros(n, dtype=torch.long)
     needs = torch.ones(n, dtype=torch.bool)
+    option_steps, option_runs = np.zeros(max(k, 1)), np.zeros(max(k, 1))
+    entropies: list[torch.Tensor] = []
     while not finished.all():
-        meta = agent.meta_distribution(obs)
-        sampled = meta.logits.argmax(dim=1) if greedy else meta.sample()
-        choice = torch.where(needs, sampled, choice)
-        if agent.spec.options:
+        live = ~finished
+        deciding = needs & torch.as_tensor(live)
+        inputs = agent.meta_inputs(obs)
+        log_probs = agent.meta_log_probs(inputs)
+        entropies.append(-(log_probs.exp() * log_probs).sum(1)[deciding])
+        if watch is not None and deciding.any():
+            watch(obs[deciding], inputs[deciding], log_probs[deciding])
+        if chooser is not None:
+            picked = choice.clone()
+            if deciding.any():
+                picked[deciding] = chooser(obs[deciding], inputs[deciding])
+        else:
+            picked = log_probs.argmax(dim=1) if greedy else sampler(log_probs).sample()
+        choice = torch.where(needs, picked, choice)
+        if k:
             logits, _, _ = agent.option_outputs(agent.features(obs))
             acting = sampler(torch.log_softmax(logits[rows, choice], dim=1))
             local = acting.logits.argmax(dim=1) if greedy else acting.sample()
             action = agent.option_actions[choice, local]
+            np.add.at(option_steps, choice.numpy()[live], 1)
         else:
             action = agent.choice_actions[choice]
         obs, reward, terminated, truncated, _ = env.step(action.numpy())
         obs = torch.as_tensor(obs)
-        live = ~finished
         returns += np.where(live, reward, 0.0)
         lengths += live
         done = terminated | truncated
         success |= live & terminated
         finished |= done
-        if agent.spec.options:
+        if k:
             _, _, beta = agent.option_outputs(agent.features(obs))
             needs = (torch.rand(n) < beta[rows, choice]) | torch.as_tensor(done)
-    rate, mean_return = float(success.mean()), float(returns.mean())
-    return Evaluation(n, rate, mean_return, float(lengths.mean()), greedy)
+            np.add.at(option_runs, choice.numpy()[live & needs.numpy()], 1)  # executions ended
+    usage = tuple(
+        OptionUsage(
+            option.name,
+            float(option_steps[i] / option_steps.sum()) if option_steps.sum() else 0.0,
+            float(option_steps[i] / option_runs[i]) if option_runs[i] else math.nan,
+            float(option_runs[i] / option_steps[i]) if option_steps[i] else math.nan,
+        )
+        for i, option in enumerate(agent.spec.options)
+    )
+    decisions = torch.cat(entropies)
+    return Evaluation(
+        n,
+        float(success.mean()),
+        float(returns.mean()),
+        float(lengths.mean()),
+        greedy,
+        Z_95 * float(returns.std(ddof=1)) / math.sqrt(n) if n > 1 else math.nan,
+        float(decisions.mean()) if len(decisions) else math.nan,
+        usage,
+    )

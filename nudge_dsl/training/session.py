@@ -12,7 +12,7 @@ import math
 import shutil
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import gymnasium as gym
@@ -21,7 +21,7 @@ import torch
 
 import nudge_dsl.envs  # noqa: F401  (registers the environments)
 from nudge_dsl import ast
-from nudge_dsl.compiler import CompileOptions, lower_file
+from nudge_dsl.compiler import CompileOptions, TypedProgram, lower_file
 from nudge_dsl.runtime.agent import Agent, AgentError, describe
 
 from . import config as configuration
@@ -42,6 +42,7 @@ class Session:
     config: TrainConfig
     trainer: OptionPPO
     env_keywords: dict
+    program: TypedProgram
     best_success: float = -1.0
 
     @property
@@ -92,7 +93,7 @@ def build(
     except AgentError as error:
         raise SessionError(str(error)) from None
     trainer = OptionPPO(agent, env, config)
-    return Session(directory, rule_file, config, trainer, keywords)
+    return Session(directory, rule_file, config, trainer, keywords, program)
 
 
 def create(rule_file: Path, config: TrainConfig, out: Path | None, env_overrides=None) -> Session:
@@ -117,14 +118,12 @@ def create(rule_file: Path, config: TrainConfig, out: Path | None, env_overrides
     return session
 
 
-def resume(directory: Path, total_steps: int | None = None) -> Session:
-    rule_files = [p for p in directory.glob("*.pl")]
+def _read_run(directory: Path) -> tuple[Path, TrainConfig, dict]:
+    """The rule file, resolved config and environment keywords a run directory keeps."""
+    rule_files = sorted(directory.glob("*.pl"))
     config_path = directory / "config.toml"
-    latest = directory / "checkpoints" / "latest.pt"
     if not rule_files or not config_path.is_file():
         raise SessionError(f"{directory} is not a run directory (no rule file or config.toml)")
-    if not latest.is_file():
-        raise SessionError(f"{directory}: no checkpoint to resume from ({latest} is missing)")
     import tomllib
 
     data = tomllib.loads(config_path.read_text(encoding="utf-8"))
@@ -132,12 +131,40 @@ def resume(directory: Path, total_steps: int | None = None) -> Session:
         k: tuple(v) if isinstance(v, list) else v for k, v in data.pop("environment", {}).items()
     }
     config = configuration._apply(TrainConfig(), configuration._flatten(data), str(config_path))
+    return rule_files[0], config, env_keywords
+
+
+def resume(directory: Path, total_steps: int | None = None) -> Session:
+    rule_file, config, env_keywords = _read_run(directory)
+    latest = directory / "checkpoints" / "latest.pt"
+    if not latest.is_file():
+        raise SessionError(f"{directory}: no checkpoint to resume from ({latest} is missing)")
     if total_steps is not None:
         config = configuration._apply(config, {"total_steps": total_steps}, "--steps")
     # the run checkpoint holds every weight, so option checkpoints are not read again
-    session = build(rule_files[0], config, directory, env_keywords, resuming=True)
+    session = build(rule_file, config, directory, env_keywords, resuming=True)
     load_checkpoint(session, latest)
     _trim_metrics(directory / "metrics.csv", session.trainer.update)
+    return session
+
+
+CHECKPOINTS = ("best", "latest")
+
+
+def open_run(directory: Path, checkpoint: str = "best") -> Session:
+    """A finished or running run, its agent loaded from `best` or `latest`, for reading."""
+    if checkpoint not in CHECKPOINTS:
+        raise SessionError(f"unknown checkpoint `{checkpoint}`: use best or latest")
+    rule_file, config, env_keywords = _read_run(directory)
+    path = directory / "checkpoints" / f"{checkpoint}.pt"
+    if not path.is_file():
+        other = "latest" if checkpoint == "best" else "best"
+        raise SessionError(
+            f"{directory}: no `{checkpoint}` checkpoint ({path} is missing); "
+            f"try --checkpoint {other}"
+        )
+    session = build(rule_file, replace(config, num_envs=1), directory, env_keywords, True)
+    load_checkpoint(session, path, agent_only=True)
     return session
 
 
@@ -189,7 +216,8 @@ def save_checkpoint(session: Session, name: str) -> Path:
     return path
 
 
-def load_checkpoint(session: Session, path: Path) -> None:
+def load_checkpoint(session: Session, path: Path, agent_only: bool = False) -> None:
+    """Restore everything training needs, or with `agent_only` just the agent's weights."""
     try:
         state = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as error:
@@ -207,6 +235,9 @@ def load_checkpoint(session: Session, path: Path) -> None:
         raise SessionError(
             f"{path} does not match the agent of {session.rule_file.name}: {first_line}"
         ) from None
+    if agent_only:
+        trainer.steps = int(state["progress"]["steps"])
+        return
     trainer.reward_norm.load_state_dict(state["reward_norm"])
     trainer.update = int(state["progress"]["update"])
     trainer.steps = int(state["progress"]["steps"])
@@ -263,22 +294,28 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
     return rows
 
 
-def learned_rules(session: Session) -> str:
-    """The rule file with its learned weights (default semantics), or a note for neural."""
-    from nudge_dsl.reports import weighted_program
+def learned_rules(session: Session, min_weight: float | None = None, as_json=False):
+    """The learned program as a rule file (or as data); SessionError for a neural meta."""
+    from nudge_dsl.reports import learned_json, learned_program
     from nudge_dsl.runtime.policies import LogicPolicy
 
     meta = session.trainer.agent.meta
     if not isinstance(meta, LogicPolicy):
-        return "neural meta policy: no rules to print"
+        raise SessionError(
+            f"{session.directory}: the meta policy is neural, so there are no rules to print"
+        )
     program = meta.program.program.program
-    return weighted_program(program, meta.program.rule_weights.tolist())
+    weights = meta.program.rule_weights.tolist()
+    if as_json:
+        return learned_json(program, weights, min_weight)
+    steps = session.trainer.steps
+    title = f"learned by {session.directory.name} ({steps:,} steps)"
+    return learned_program(program, weights, min_weight, title)
 
 
-def evaluate_run(session: Session, episodes: int = 200, seed: int = 10_000, greedy=False):
-    """Success over `episodes` fresh episodes of the run's environment."""
+def evaluate_run(session: Session, episodes: int = 200, seed: int = 10_000, greedy=False, **hooks):
+    """Success and option usage over `episodes` fresh episodes of the run's environment."""
     from .evaluate import evaluate
 
-    program = lower_file(str(session.rule_file))
-    env = make_vector_env(program, episodes, session.env_keywords)
-    return evaluate(session.trainer.agent, env, episodes, seed, greedy)
+    env = make_vector_env(session.program, episodes, session.env_keywords)
+    return evaluate(session.trainer.agent, env, episodes, seed, greedy, **hooks)
