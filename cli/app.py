@@ -457,5 +457,70 @@ def evaluate(
         typer.echo(evaluation_text(result, checkpoint.value))
 
 
+class GraphFormat(str, Enum):
+    dot = "dot"
+    mermaid = "mermaid"
+    tree = "tree"
+
+
+@app.command(epilog="Example: nudge graph rules/meetingroom_flat.pl -o graph.svg")
+def graph(
+    target: Annotated[
+        Path, typer.Argument(exists=True, help="A rule file, or a run directory for its weights.")
+    ],
+    output_format: Annotated[
+        GraphFormat, typer.Option("--format", help="`dot`, `mermaid` or a `tree` in the terminal.")
+    ] = GraphFormat.dot,
+    output: Annotated[
+        Path | None,
+        typer.Option("-o", "--output", help="Write here: .svg/.png/.pdf draws with Graphviz."),
+    ] = None,
+    checkpoint: CheckpointOption = Checkpoint.latest,
+) -> None:
+    """Draw the rule graph: valuation sources, predicates, rules, option and action heads."""
+    from rich.console import Console
+
+    from nudge_dsl.reports import rule_graph as graphs
+
+    if target.is_dir():
+        run = _open_run(target, checkpoint)
+        program, weights = run.program, None
+        if run.config.meta == "logic":
+            weights = run.trainer.agent.meta.program.rule_weights.tolist()
+    else:
+        try:
+            program, weights = compiler.lower_file(str(target)), None
+        except compiler.CompileError as error:
+            typer.echo(render_text(list(error.diagnostics), 1), err=True)
+            raise typer.Exit(1) from None
+    drawn = graphs.rule_graph(program, weights)
+    suffix = output.suffix.lower().lstrip(".") if output else ""
+    if output is not None and suffix not in (*graphs.IMAGE_FORMATS, *graphs.TEXT_FORMATS):
+        typer.echo(
+            f"error: {output}: write .svg, .png or .pdf to draw, or .dot, .mmd, .md or .txt "
+            "for text",
+            err=True,
+        )
+        raise typer.Exit(1)
+    if suffix in graphs.IMAGE_FORMATS:
+        try:
+            graphs.render_image(graphs.to_dot(drawn), output)
+        except graphs.GraphRenderError as error:
+            typer.echo(f"error: {error}", err=True)
+            raise typer.Exit(1) from None
+        typer.echo(f"wrote {output}")
+        return
+    if output_format is GraphFormat.tree:
+        console = Console(file=open(output, "w", encoding="utf-8") if output else None)  # noqa: SIM115
+        console.print(graphs.to_tree(drawn))
+        return
+    text = graphs.to_dot(drawn) if output_format is GraphFormat.dot else graphs.to_mermaid(drawn)
+    if output is None:
+        typer.echo(text, nl=False)
+    else:
+        output.write_text(text, encoding="utf-8")
+        typer.echo(f"wrote {output}")
+
+
 def main() -> None:
     app()
