@@ -522,5 +522,61 @@ def graph(
         typer.echo(f"wrote {output}")
 
 
+@app.command(epilog="Example: nudge play runs/meetingroom-logic-seed0-... --seed 3 --explain")
+def play(
+    run_dir: RunDir,
+    seed: Annotated[int, typer.Option(help="Seed of the episode.")] = 0,
+    explain: Annotated[
+        bool, typer.Option(help="At each meta decision, show the rule instances behind it.")
+    ] = False,
+    checkpoint: CheckpointOption = Checkpoint.best,
+    delay: Annotated[float, typer.Option(min=0.0, help="Seconds to pause after each step.")] = 0.0,
+) -> None:
+    """Watch one episode step by step: the map, the active option and the action."""
+    from nudge_dsl.reports.episode import episode, frame_text
+
+    run = _open_run(run_dir, checkpoint)
+    kind = "option" if run.trainer.agent.spec.options else "choice"
+    total, steps = 0.0, 0
+    for frame in episode(run, seed, explain):
+        typer.echo(frame_text(frame, kind) + "\n")
+        total, steps = total + frame.reward, steps + 1
+        if delay:
+            time.sleep(delay)
+    typer.echo(f"episode over after {steps} steps, return {total:+.2f}")
+
+
+@app.command(epilog="Example: nudge distill runs/meetingroom-logic-seed0-... --min-weight 0.3")
+def distill(
+    run_dir: RunDir,
+    min_weight: Annotated[
+        float, typer.Option(min=0.0, max=1.0, help="Keep the rules of at least this weight.")
+    ] = 0.5,
+    episodes: Annotated[
+        int, typer.Option(min=1, help="Evaluation episodes for each measure.")
+    ] = 200,
+    checkpoint: CheckpointOption = Checkpoint.best,
+    seed: Annotated[int, typer.Option(help="Seed of the evaluation episodes.")] = 10_000,
+    output_format: FormatOption = OutputFormat.text,
+) -> None:
+    """Prune the learned program, make it crisp, and measure how often it agrees."""
+    import json
+
+    from nudge_dsl.reports.distill import distill as distilled
+    from nudge_dsl.training.session import SessionError
+
+    run = _open_run(run_dir, checkpoint)
+    try:
+        result = distilled(run, min_weight, episodes, seed)
+    except SessionError as error:
+        typer.echo(f"error: {error}", err=True)
+        raise typer.Exit(1) from None
+    typer.echo(
+        json.dumps(result.as_dict(), indent=2)
+        if output_format is OutputFormat.json
+        else str(result)
+    )
+
+
 def main() -> None:
     app()

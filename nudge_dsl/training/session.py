@@ -73,6 +73,17 @@ def make_vector_env(program, count: int, keywords: dict):
     return gym.make_vec(info.gym_id, num_envs=count, vectorization_mode=mode, **keywords)
 
 
+def make_env(program, keywords: dict, render_mode: str | None = None):
+    """One environment of the run's kind, for watching an episode."""
+    info = program.environment
+    if info.gym_id is None and info.factory is not None:
+        try:
+            return info.factory(**keywords, render_mode=render_mode)
+        except TypeError:  # a class without render modes
+            return info.factory(**keywords)
+    return gym.make(info.gym_id, render_mode=render_mode, **keywords)
+
+
 def build(
     rule_file: Path, config: TrainConfig, directory: Path, env_overrides=None, resuming=False
 ) -> Session:

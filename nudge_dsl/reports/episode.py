@@ -1,0 +1,91 @@
+"""Watching one episode: the map, the active option and the action at every step, and
+at each meta decision the choice probabilities and, for a logic policy, the ground rule
+instances behind each choice's value."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import torch
+
+from nudge_dsl.compiler.explain import AtomExplanation, explain
+from nudge_dsl.runtime.agent import sampler
+from nudge_dsl.runtime.policies import LogicPolicy
+from nudge_dsl.training.session import Session, make_env
+
+
+@dataclass(frozen=True)
+class Frame:
+    step: int
+    picture: str | None  # the environment's text rendering before the action
+    decided: bool  # the meta policy chose at this step
+    choice: str  # the option (or, flat, the action head's choice) in force
+    probabilities: tuple[tuple[str, float], ...]  # the meta distribution, at decisions
+    action: str
+    reward: float
+    explanations: tuple[AtomExplanation, ...] = ()
+
+
+@torch.no_grad()
+def episode(session: Session, seed: int, explain_decisions: bool = False) -> Iterator[Frame]:
+    """Run one episode with the trained agent (sampling, as in training)."""
+    agent, program = session.trainer.agent, session.program
+    env = make_env(program, session.env_keywords, render_mode="ansi")
+    actions = program.environment.actions
+    names = agent.spec.choices
+    obs, _ = env.reset(seed=seed)
+    choice, needs, step, done = 0, True, 0, False
+    while not done:
+        picture = env.render() if getattr(env, "render_mode", None) == "ansi" else None
+        batch = torch.as_tensor(obs).unsqueeze(0)
+        decided, probabilities, explanations = needs, (), ()
+        if needs:
+            inputs = agent.meta_inputs(batch)
+            log_probs = agent.meta_log_probs(inputs)
+            choice = int(sampler(log_probs).sample())
+            probabilities = tuple(zip(names, log_probs.exp()[0].tolist(), strict=True))
+            if explain_decisions and isinstance(agent.meta, LogicPolicy):
+                explanations = _explain(agent.meta, inputs)
+        if agent.spec.options:
+            logits, _, _ = agent.option_outputs(agent.features(batch))
+            local = int(sampler(torch.log_softmax(logits[0, choice], dim=0)).sample())
+            action = int(agent.option_actions[choice, local])
+        else:
+            action = int(agent.choice_actions[choice])
+        obs, reward, terminated, truncated, _ = env.step(action)
+        done = bool(terminated or truncated)
+        yield Frame(
+            step,
+            picture,
+            decided,
+            names[choice],
+            probabilities,
+            actions[action],
+            float(reward),
+            explanations,
+        )
+        step += 1
+        if agent.spec.options:
+            _, _, beta = agent.option_outputs(agent.features(torch.as_tensor(obs).unsqueeze(0)))
+            needs = bool(torch.rand(()) < beta[0, choice])
+    env.close()
+
+
+def _explain(policy: LogicPolicy, inputs: torch.Tensor) -> tuple[AtomExplanation, ...]:
+    program = policy.program
+    values = program.reason(inputs)[0]
+    atoms = [atom for head in policy.heads for atom in program.atoms.atoms_of(head)]
+    return tuple(explain(program, values, atoms))
+
+
+def frame_text(frame: Frame, kind: str = "option") -> str:
+    lines = [frame.picture.rstrip("\n")] if frame.picture else []
+    if frame.decided:
+        shares = "  ".join(f"{name} {p:.2f}" for name, p in frame.probabilities)
+        lines.append(f"meta decision: {shares}")
+        for explanation in frame.explanations:
+            lines += ["  " + line for line in explanation.lines()]
+    doing = f"{kind} {frame.choice} → action {frame.action}"
+    lines.append(f"step {frame.step}: {doing}  reward {frame.reward:+.2f}")
+    return "\n".join(lines)

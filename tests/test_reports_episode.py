@@ -1,0 +1,65 @@
+"""`nudge play --explain` and `nudge distill` on the run of a tiny training."""
+
+from __future__ import annotations
+
+import itertools
+import json
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+from nudge_dsl.cli.app import app
+from nudge_dsl.reports.episode import episode
+from nudge_dsl.training import session as sessions
+
+
+def test_episode_frames_follow_the_options(trained_run: Path) -> None:
+    run = sessions.open_run(trained_run, "latest")
+    frames = list(episode(run, seed=2, explain_decisions=True))
+    assert frames[0].decided and 1 <= len(frames) <= 100
+    assert [f.step for f in frames] == list(range(len(frames)))
+    for before, frame in itertools.pairwise(frames):
+        if not frame.decided:  # an option runs on until its terminator stops it
+            assert frame.choice == before.choice
+    for frame in (f for f in frames if f.decided):
+        assert abs(sum(p for _, p in frame.probabilities) - 1) < 1e-5
+        assert {e.atom for e in frame.explanations} == {
+            "to_target(agent)",
+            "to_elevator(agent)",
+            "switch_floor(agent)",
+        }
+    assert all(f.picture.startswith("MeetingRoom") for f in frames)
+
+
+def test_same_seed_same_episode(trained_run: Path) -> None:
+    run = sessions.open_run(trained_run, "latest")
+    import torch
+
+    torch.manual_seed(0)
+    first = [(f.choice, f.action) for f in episode(run, seed=5)]
+    torch.manual_seed(0)
+    assert first == [(f.choice, f.action) for f in episode(run, seed=5)]
+
+
+def test_nudge_play_explain(trained_run: Path) -> None:
+    result = CliRunner().invoke(app, ["play", str(trained_run), "--seed", "1", "--explain"])
+    assert result.exit_code == 0, result.output
+    assert "meta decision: to_target" in result.output
+    assert "to_elevator(agent) " in result.output and " ← " in result.output
+    assert "step 0: option " in result.output and "episode over after" in result.output
+
+
+def test_nudge_distill_reports_agreement(trained_run: Path) -> None:
+    runner = CliRunner()
+    result = runner.invoke(
+        app,
+        ["distill", str(trained_run), "--min-weight", "0", "--episodes", "6", "--format", "json"],
+    )
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output)
+    # every rule kept and crisp valuations: the crisp program picks what the rules pick
+    assert data["kept_rules"] == data["total_rules"] == 4 and data["decisions"] > 0
+    assert 0.0 <= data["agreement"] <= 1.0 and 0.0 <= data["distilled_success_rate"] <= 1.0
+    text = runner.invoke(app, ["distill", str(trained_run), "--min-weight", "1", "--episodes", "4"])
+    assert text.exit_code == 0 and "pruned program: 0 of 4 rules" in text.output
+    assert "100.0% with no kept rule firing" in text.output
