@@ -578,5 +578,34 @@ def distill(
     )
 
 
+@app.command(epilog="Example: nudge plot runs/meetingroom-logic-seed0-... -o plots")
+def plot(
+    run_dirs: Annotated[
+        list[Path], typer.Argument(exists=True, file_okay=False, help="Run directories.")
+    ],
+    output: Annotated[
+        Path, typer.Option("-o", "--output", help="Folder for the PNG files.")
+    ] = Path("plots"),
+    checkpoint: CheckpointOption = Checkpoint.best,
+    seed: Annotated[int, typer.Option(help="Seed of the world the heatmaps show.")] = 0,
+) -> None:
+    """Learning curves (bands over seeds), option and termination heatmaps, shares, lengths."""
+    from nudge_dsl.reports.plots import PlotError, plot_runs
+    from nudge_dsl.training.session import SessionError
+
+    try:
+        written, skipped = plot_runs(run_dirs, output, checkpoint.value, seed)
+    except compiler.CompileError as error:
+        typer.echo(render_text(list(error.diagnostics), 1), err=True)
+        raise typer.Exit(1) from None
+    except (PlotError, SessionError) as error:
+        typer.echo(f"error: {error}", err=True)
+        raise typer.Exit(1) from None
+    for path in written:
+        typer.echo(f"wrote {path}")
+    for note in skipped:
+        typer.echo(f"skipped: {note}")
+
+
 def main() -> None:
     app()

@@ -11,6 +11,10 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # only for annotations: the checker need not import numpy
+    import numpy as np
 
 ENTRY_POINT_GROUP = "nudge_dsl.environments"
 
@@ -25,6 +29,18 @@ class KeywordSpec:
 
 
 @dataclass(frozen=True)
+class GridProbe:
+    """Observations with the agent put on every free cell of some grid panels (floors, say),
+    the rest of the world fixed: what option and termination heatmaps are drawn from."""
+
+    titles: tuple[str, ...]  # one per panel
+    walls: np.ndarray  # (panels, rows, cols) bool
+    cells: np.ndarray  # (N, 3) int: panel, row, col of each observation
+    observations: np.ndarray  # (N, ...) the observation with the agent on that cell
+    landmarks: tuple[tuple[int, int, int, str], ...] = ()  # panel, row, col, letter
+
+
+@dataclass(frozen=True)
 class EnvironmentInfo:
     name: str
     actions: tuple[str, ...]
@@ -32,6 +48,7 @@ class EnvironmentInfo:
     keywords: tuple[KeywordSpec, ...] = ()
     gym_id: str | None = None  # how the runtime makes it: `gymnasium.make(gym_id, **keywords)`
     factory: Callable | None = None  # or by calling this with the keywords
+    probe: Callable[[dict, int], GridProbe] | None = None  # (keywords, seed) → a grid probe
 
     def keyword(self, name: str) -> KeywordSpec | None:
         return next((spec for spec in self.keywords if spec.name == name), None)

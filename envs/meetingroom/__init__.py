@@ -5,6 +5,13 @@ from nudge_dsl.environments import EnvironmentInfo, KeywordSpec
 
 from .actions import ACTIONS
 
+
+def _probe(keywords: dict, seed: int):
+    from .probe import grid_probe  # imported on use: the checker reads ENVIRONMENT cheaply
+
+    return grid_probe(keywords, seed)
+
+
 ENVIRONMENT = EnvironmentInfo(
     name="meetingroom",
     actions=ACTIONS,
@@ -18,6 +25,7 @@ ENVIRONMENT = EnvironmentInfo(
         KeywordSpec("walls_fixed", bool, "keep one floor plan per building for all episodes"),
     ),
     gym_id="nudge/MeetingRoom-v0",
+    probe=_probe,
 )
 
 __all__ = ["ACTIONS", "ENVIRONMENT"]

@@ -1,0 +1,267 @@
+"""Plots of runs (the `plot` extra, matplotlib): learning curves with confidence bands over
+seeds (thesis Figure 4.5), option-selection and termination heatmaps per floor (4.6, A.1),
+option activity shares (4.7) and execution lengths (4.8).
+
+The numbers behind each figure come from functions here that need no matplotlib
+(`read_metrics`, `curve_bands`, `policy_on_grid`), so they can be tested on their own.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from nudge_dsl.environments import GridProbe
+from nudge_dsl.training.session import Session
+
+Z_95 = 1.96
+
+
+class PlotError(RuntimeError):
+    """A plot cannot be drawn; the message says what to install or which run lacks data."""
+
+
+def pyplot():
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")  # files only: no display needed
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise PlotError(
+            "plots need matplotlib, which is not installed: pip install 'nudge-dsl[plot]'"
+        ) from None
+    return plt
+
+
+# --- data -----------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class RunMetrics:
+    name: str  # the run directory's name
+    label: str  # what groups seeds of one agent: rule file and meta policy
+    columns: dict[str, np.ndarray]
+
+    def series(self, column: str) -> np.ndarray:
+        return self.columns.get(column, np.full(len(self.columns["steps"]), np.nan))
+
+
+def read_metrics(directory: Path, label: str) -> RunMetrics:
+    path = directory / "metrics.csv"
+    if not path.is_file():
+        raise PlotError(f"{directory}: no metrics.csv (has the run done an update yet?)")
+    with path.open(encoding="utf-8", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    if not rows:
+        raise PlotError(f"{path}: no rows yet")
+    columns = {
+        key: np.array([float(row[key]) if row[key] != "" else math.nan for row in rows])
+        for key in rows[0]
+    }
+    return RunMetrics(directory.name, label, columns)
+
+
+def smooth(values: np.ndarray, window: int) -> np.ndarray:
+    """Trailing mean over `window` points, ignoring NaN (updates with no finished episode)."""
+    out = np.empty_like(values)
+    for i in range(len(values)):
+        chunk = values[max(0, i - window + 1) : i + 1]
+        chunk = chunk[~np.isnan(chunk)]
+        out[i] = chunk.mean() if len(chunk) else np.nan
+    return out
+
+
+@dataclass(frozen=True)
+class Band:
+    label: str
+    steps: np.ndarray
+    mean: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+    seeds: int
+
+
+def curve_bands(runs: list[RunMetrics], column: str = "success", window: int = 10) -> list[Band]:
+    """Per label: the mean over seeds with a 95% interval, on the shortest run's steps."""
+    bands = []
+    for label in dict.fromkeys(run.label for run in runs):
+        group = [run for run in runs if run.label == label]
+        steps = min((run.columns["steps"] for run in group), key=len)
+        curves = np.stack(
+            [
+                np.interp(steps, run.columns["steps"], smooth(run.series(column), window))
+                for run in group
+            ]
+        )
+        mean = curves.mean(axis=0)
+        spread = (
+            Z_95 * curves.std(axis=0, ddof=1) / math.sqrt(len(group))
+            if len(group) > 1
+            else np.zeros_like(mean)
+        )
+        bands.append(Band(label, steps, mean, mean - spread, mean + spread, len(group)))
+    return bands
+
+
+@torch.no_grad()
+def policy_on_grid(session: Session, probe: GridProbe) -> tuple[np.ndarray, np.ndarray | None]:
+    """Meta choice probabilities (N, choices) and option terminations β (N, K) per cell."""
+    agent = session.trainer.agent
+    obs = torch.as_tensor(probe.observations)
+    choices = agent.meta_log_probs(agent.meta_inputs(obs)).exp().numpy()
+    if not agent.spec.options:
+        return choices, None
+    _, _, beta = agent.option_outputs(agent.features(obs))
+    return choices, beta.numpy()
+
+
+# --- figures --------------------------------------------------------------------------------
+
+
+def plot_learning_curves(runs: list[RunMetrics], path: Path) -> Path:
+    plt = pyplot()
+    figure, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for axis, column, title in (
+        (axes[0], "success", "success rate"),
+        (axes[1], "return", "return"),
+    ):
+        for band in curve_bands(runs, column):
+            seeds = f"{band.seeds} seed{'s' if band.seeds > 1 else ''}"
+            (line,) = axis.plot(band.steps, band.mean, label=f"{band.label} ({seeds})")
+            if band.seeds > 1:
+                axis.fill_between(
+                    band.steps, band.low, band.high, alpha=0.2, color=line.get_color()
+                )
+        axis.set_xlabel("environment steps")
+        axis.set_title(title)
+        axis.grid(alpha=0.3)
+    axes[0].set_ylim(0, 1)
+    axes[0].legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return path
+
+
+def plot_grid(
+    probe: GridProbe, values: np.ndarray, names: list[str], title: str, path: Path
+) -> Path:
+    """One row per name, one column per panel: each free cell coloured by its value."""
+    plt = pyplot()
+    panels = len(probe.titles)
+    figure, axes = plt.subplots(
+        len(names), panels, figsize=(2.4 * panels + 1, 2.4 * len(names)), squeeze=False
+    )
+    image = None
+    for row, name in enumerate(names):
+        for panel in range(panels):
+            grid = np.full(probe.walls[panel].shape, np.nan)
+            here = probe.cells[:, 0] == panel
+            grid[probe.cells[here, 1], probe.cells[here, 2]] = values[here, row]
+            axis = axes[row, panel]
+            axis.imshow(probe.walls[panel], cmap="Greys", vmin=0, vmax=1.6)
+            image = axis.imshow(grid, cmap="viridis", vmin=0, vmax=1)
+            for p, y, x, letter in probe.landmarks:
+                if p == panel:
+                    axis.text(x, y, letter, ha="center", va="center", color="red", weight="bold")
+            axis.set_xticks([])
+            axis.set_yticks([])
+            if row == 0:
+                axis.set_title(probe.titles[panel], fontsize=9)
+            if panel == 0:
+                axis.set_ylabel(name)
+    figure.suptitle(title)
+    figure.colorbar(image, ax=axes, shrink=0.8)
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return path
+
+
+def plot_option_series(
+    run: RunMetrics, names: list[str], prefix: str, title: str, path: Path
+) -> Path:
+    """Activity shares (stacked) or execution lengths (lines) of each option over training."""
+    plt = pyplot()
+    figure, axis = plt.subplots(figsize=(7, 3.5))
+    steps = run.columns["steps"]
+    series = [smooth(run.series(f"{prefix}{name}"), 10) for name in names]
+    if prefix == "share_":
+        axis.stackplot(steps, np.nan_to_num(np.stack(series)), labels=names, alpha=0.8)
+        axis.set_ylim(0, 1)
+    else:
+        for name, values in zip(names, series, strict=True):
+            axis.plot(steps, values, label=name)
+        axis.set_yscale("log")
+    axis.set_xlabel("environment steps")
+    axis.set_title(f"{title}: {run.name}", fontsize=9)
+    axis.legend(fontsize=8)
+    axis.grid(alpha=0.3)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return path
+
+
+def plot_runs(directories: list[Path], out: Path, checkpoint: str = "best", seed: int = 0):
+    """Every figure for these runs into `out`; returns the files written and what was skipped."""
+    from nudge_dsl.training.session import open_run
+
+    pyplot()  # fail before any work when matplotlib is missing
+    out.mkdir(parents=True, exist_ok=True)
+    runs, written, skipped = [], [], []
+    for directory in directories:
+        session = open_run(directory, checkpoint)
+        metrics = read_metrics(directory, f"{session.rule_file.stem} ({session.config.meta})")
+        runs.append(metrics)
+        agent, name = session.trainer.agent, directory.name
+        options = [o.name for o in agent.spec.options]
+        if options:
+            written.append(
+                plot_option_series(
+                    metrics, options, "share_", "activity share", out / f"{name}-shares.png"
+                )
+            )
+            written.append(
+                plot_option_series(
+                    metrics,
+                    options,
+                    "length_",
+                    "mean execution length (steps)",
+                    out / f"{name}-lengths.png",
+                )
+            )
+        make_probe = session.program.environment.probe
+        if make_probe is None:
+            env = session.program.environment.name
+            skipped.append(f"{name}: environment `{env}` has no grid probe, so no heatmaps")
+            continue
+        probe = make_probe(session.env_keywords, seed)
+        choices, betas = policy_on_grid(session, probe)
+        kind = "option" if options else "action"
+        written.append(
+            plot_grid(
+                probe,
+                choices,
+                list(agent.spec.choices),
+                f"meta policy: probability of each {kind} ({name})",
+                out / f"{name}-choices.png",
+            )
+        )
+        if betas is not None:
+            written.append(
+                plot_grid(
+                    probe,
+                    betas,
+                    options,
+                    f"termination probability β ({name})",
+                    out / f"{name}-terminations.png",
+                )
+            )
+    written.insert(0, plot_learning_curves(runs, out / "learning-curves.png"))
+    return written, skipped
