@@ -114,10 +114,10 @@ runner = CliRunner()
 
 def test_cli_errors_are_one_line(tmp_path: Path) -> None:
     broken = ROOT / "tests" / "golden" / "four_mistakes.pl"
-    result = runner.invoke(app, ["train", str(broken), "--steps", "64"])
-    assert (
-        result.exit_code == 1 and "4 errors" in result.output and result.exception is None
-    ) or isinstance(result.exception, SystemExit)
+    out = tmp_path / "runs"
+    result = runner.invoke(app, ["train", str(broken), "--steps", "64", "--out", str(out)])
+    assert result.exit_code == 1 and "4 errors" in result.output
+    assert not out.exists()  # bad input leaves no half-made run directory
     result = runner.invoke(app, ["pretrain", str(META), "--option", "fly"])
     assert result.exit_code == 1 and "no option `fly`" in result.output
     (tmp_path / "run").mkdir()

@@ -110,13 +110,13 @@ def build(
 def create(rule_file: Path, config: TrainConfig, out: Path | None, env_overrides=None) -> Session:
     name = f"{rule_file.stem}-{config.meta}-seed{config.seed}-{time.strftime('%Y%m%d-%H%M%S')}"
     directory = (out or Path("runs")) / name
+    session = build(rule_file, config, directory, env_overrides)  # bad input leaves no directory
     try:
         (directory / "checkpoints").mkdir(parents=True, exist_ok=False)
     except OSError as error:
         raise SessionError(
             f"cannot create the run directory {directory}: {error.strerror}"
         ) from None
-    session = build(rule_file, config, directory, env_overrides)
     shutil.copy(rule_file, directory / rule_file.name)
     environment = "".join(
         f"{key} = {configuration.toml_value(value)}\n"
