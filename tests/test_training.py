@@ -173,3 +173,14 @@ def test_an_environment_named_by_its_class_trains(tmp_path: Path) -> None:
     rows = sessions.train(run)
     assert rows[-1]["steps"] == 1024
     assert sessions.evaluate_run(run, 20).episodes == 20
+
+
+def test_best_checkpoint_follows_a_window_of_episodes(tmp_path: Path) -> None:
+    run = make(META, tmp_path)
+    window = sessions.BEST_WINDOW
+    assert math.isnan(run.success_window({"episodes": window - 1, "success": 1.0}))
+    assert run.success_window({"episodes": 1, "success": 0.0}) == (window - 1) / window
+    # one lucky update of 3 episodes barely moves it
+    assert run.success_window({"episodes": 3, "success": 1.0}) > (window - 1) / window - 0.01
+    rows = sessions.train(run)  # too short for a window: best is the final state
+    assert len(rows) == 4 and (run.checkpoints / "best.pt").is_file()

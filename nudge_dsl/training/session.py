@@ -12,7 +12,7 @@ import math
 import shutil
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import gymnasium as gym
@@ -29,6 +29,7 @@ from .config import TrainConfig
 from .optionppo import OptionPPO, TrainingError, run
 
 CHECKPOINT_FORMAT = 1
+BEST_WINDOW = 200  # episodes behind the success that picks `best.pt`: one update's few are noise
 
 
 class SessionError(RuntimeError):
@@ -44,6 +45,17 @@ class Session:
     env_keywords: dict
     program: TypedProgram
     best_success: float = -1.0
+    recent: list[tuple[float, float]] = field(default_factory=list)  # (episodes, successes)
+
+    def success_window(self, row: dict) -> float:
+        """Training success over the last BEST_WINDOW episodes; NaN until there are that many."""
+        episodes, success = row.get("episodes", 0), row.get("success", math.nan)
+        if episodes and not math.isnan(success):
+            self.recent.append((episodes, episodes * success))
+        while self.recent and sum(e for e, _ in self.recent[1:]) >= BEST_WINDOW:
+            self.recent.pop(0)
+        total = sum(e for e, _ in self.recent)
+        return sum(s for _, s in self.recent) / total if total >= BEST_WINDOW else math.nan
 
     @property
     def checkpoints(self) -> Path:
@@ -156,7 +168,19 @@ def resume(directory: Path, total_steps: int | None = None) -> Session:
     session = build(rule_file, config, directory, env_keywords, resuming=True)
     load_checkpoint(session, latest)
     _trim_metrics(directory / "metrics.csv", session.trainer.update)
+    for row in _metric_rows(directory / "metrics.csv"):  # the best-success window goes on
+        session.success_window(row)
     return session
+
+
+def _metric_rows(path: Path) -> list[dict]:
+    if not path.is_file():
+        return []
+    with path.open(encoding="utf-8", newline="") as handle:
+        return [
+            {"episodes": float(r["episodes"]), "success": float(r["success"] or "nan")}
+            for r in csv.DictReader(handle)
+        ]
 
 
 CHECKPOINTS = ("best", "latest")
@@ -286,7 +310,7 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
             if new:
                 writer.writeheader()
             writer.writerow(row)
-        success = row.get("success", math.nan)
+        success = session.success_window(row)
         if not math.isnan(success) and success > session.best_success:
             session.best_success = success
             save_checkpoint(session, "best.pt")
@@ -302,6 +326,8 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
         kept = f"; the last good checkpoint is {latest}" if latest.exists() else ""
         raise TrainingError(f"{error}{kept}") from None
     save_checkpoint(session, "latest.pt")
+    if not (session.checkpoints / "best.pt").exists():  # too short a run for a full window
+        save_checkpoint(session, "best.pt")
     return rows
 
 
