@@ -510,11 +510,15 @@ def graph(
             raise typer.Exit(1) from None
         typer.echo(f"wrote {output}")
         return
-    if output_format is GraphFormat.tree:
-        console = Console(file=open(output, "w", encoding="utf-8") if output else None)  # noqa: SIM115
-        console.print(graphs.to_tree(drawn))
+    if output_format is GraphFormat.tree and output is None:
+        Console().print(graphs.to_tree(drawn))
         return
-    text = graphs.to_dot(drawn) if output_format is GraphFormat.dot else graphs.to_mermaid(drawn)
+    if output_format is GraphFormat.tree:
+        text = graphs.tree_text(drawn)
+    elif output_format is GraphFormat.dot:
+        text = graphs.to_dot(drawn)
+    else:
+        text = graphs.to_mermaid(drawn)
     if output is None:
         typer.echo(text, nl=False)
     else:

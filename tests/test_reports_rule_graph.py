@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import io
 import os
 import shutil
 import subprocess
 from pathlib import Path
 
 import pytest
-from rich.console import Console
 from typer.testing import CliRunner
 
 from nudge_dsl.cli.app import app
@@ -32,14 +30,6 @@ def graph_of(name: str, weights=None) -> graphs.RuleGraph:
     return graphs.rule_graph(lower_file(str(ROOT / "rules" / name)), weights)
 
 
-def tree_text(graph: graphs.RuleGraph) -> str:
-    buffer = io.StringIO()
-    Console(file=buffer, width=100, color_system=None, force_terminal=False).print(
-        graphs.to_tree(graph)
-    )
-    return buffer.getvalue()
-
-
 @pytest.mark.parametrize("name", SHIPPED)
 def test_dot_matches_golden(name: str) -> None:
     matches_golden(name.replace(".pl", ".dot"), graphs.to_dot(graph_of(name)))
@@ -52,14 +42,14 @@ def test_mermaid_matches_golden(name: str) -> None:
 
 @pytest.mark.parametrize("name", SHIPPED)
 def test_tree_matches_golden(name: str) -> None:
-    matches_golden(name.replace(".pl", ".tree.txt"), tree_text(graph_of(name)))
+    matches_golden(name.replace(".pl", ".tree.txt"), graphs.tree_text(graph_of(name)))
 
 
 def test_weights_label_rule_edges_and_tree() -> None:
     graph = graph_of("meetingroom.pl", [0.93, 0.12, 0.71, 0.98])
     labels = [e.label for e in graph.edges if e.source.startswith("r")]
     assert labels == ["0.93", "0.12", "0.71", "0.98"]
-    assert "R1  0.93 :: to_target(X) :- on_target_floor(X)." in tree_text(graph)
+    assert "R1  0.93 :: to_target(X) :- on_target_floor(X)." in graphs.tree_text(graph)
 
 
 def test_every_body_literal_and_head_is_an_edge() -> None:
@@ -119,6 +109,12 @@ def test_nudge_graph_tree_and_text_files(tmp_path: Path) -> None:
         ["graph", str(ROOT / "rules" / "meetingroom.pl"), "--format", "mermaid", "-o", str(out)],
     )
     assert written.exit_code == 0 and out.read_text().startswith("flowchart LR")
+    tree_file = tmp_path / "g.txt"
+    runner.invoke(
+        app,
+        ["graph", str(ROOT / "rules" / "meetingroom.pl"), "--format", "tree", "-o", str(tree_file)],
+    )
+    assert tree_file.read_text() == (GOLDEN / "meetingroom.tree.txt").read_text()
     bad = runner.invoke(
         app, ["graph", str(ROOT / "rules" / "meetingroom.pl"), "-o", str(tmp_path / "g.gif")]
     )

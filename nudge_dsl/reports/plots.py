@@ -188,7 +188,7 @@ def plot_option_series(
 ) -> Path:
     """Activity shares (stacked) or execution lengths (lines) of each option over training."""
     plt = pyplot()
-    figure, axis = plt.subplots(figsize=(7, 3.5))
+    figure, axis = plt.subplots(figsize=(8, 3.5))
     steps = run.columns["steps"]
     series = [smooth(run.series(f"{prefix}{name}"), 10) for name in names]
     if prefix == "share_":
@@ -200,7 +200,7 @@ def plot_option_series(
         axis.set_yscale("log")
     axis.set_xlabel("environment steps")
     axis.set_title(f"{title}: {run.name}", fontsize=9)
-    axis.legend(fontsize=8)
+    axis.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     axis.grid(alpha=0.3)
     figure.tight_layout()
     figure.savefig(path, dpi=110)

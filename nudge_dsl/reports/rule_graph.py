@@ -6,6 +6,7 @@ for the terminal. With learned weights, each rule → head edge carries its weig
 
 from __future__ import annotations
 
+import io
 import re
 import shutil
 import subprocess
@@ -13,6 +14,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from rich.console import Console
 from rich.tree import Tree
 
 from nudge_dsl import ast
@@ -181,6 +183,13 @@ def to_tree(graph: RuleGraph) -> Tree:
                 negation = "not " if body.negated else ""
                 rule.add(f"{negation}{literal.label} ({literal.kind}){where}")
     return tree
+
+
+def tree_text(graph: RuleGraph, width: int = 100) -> str:
+    """The tree as plain text, without colour: for files and golden tests."""
+    buffer = io.StringIO()
+    Console(file=buffer, width=width, color_system=None, force_terminal=False).print(to_tree(graph))
+    return buffer.getvalue()
 
 
 # --- drawing with Graphviz ----------------------------------------------------------------
