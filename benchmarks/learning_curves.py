@@ -1,17 +1,20 @@
 """Learning curves of the thesis's agents at equal budgets on MeetingRoom 1×4.
 
-    python benchmarks/learning_curves.py [--steps 300000] [--seed 0]
+    python benchmarks/learning_curves.py [--steps 300000] [--seeds 0 1 2] [--out DIR]
 
 Trains ω-NUDGE (options from scratch), ω-NUDGE over the pretrained options, NUDGE flat,
 neural flat PPO and the neural hierarchy, each for `--steps`; prints training success
 (mean over windows of updates) at tenths of the budget, the mean option execution
-lengths, and a final evaluation on 200 fresh episodes.
+lengths, and a final evaluation on 200 fresh episodes; with several seeds, the mean
+evaluation success with its 95% interval. `--out DIR` keeps the run directories, for
+`nudge plot DIR/*`.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import statistics
 import tempfile
 import time
 from pathlib import Path
@@ -41,37 +44,50 @@ def windowed(rows: list[dict], key: str, parts: int = 10) -> list[float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=300_000)
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0])
+    parser.add_argument("--out", type=Path, default=None, help="keep the run directories here")
     args = parser.parse_args()
-    print(f"MeetingRoom 1x4, {args.steps:,} steps per agent, seed {args.seed}")
+    print(f"MeetingRoom 1x4, {args.steps:,} steps per agent, seeds {args.seeds}")
     print("training success per tenth of the budget, then 200 evaluation episodes")
     with tempfile.TemporaryDirectory() as folder:
+        out = args.out or Path(folder)
         for name, rule_file, meta in AGENTS:
-            config = load(None, None, total_steps=args.steps, seed=args.seed, meta=meta)
-            run = sessions.create(ROOT / rule_file, config, Path(folder))
-            start = time.perf_counter()
-            rows = sessions.train(run)
-            seconds = time.perf_counter() - start
-            curve = " ".join(
-                f"{v:4.0%}" if not math.isnan(v) else "  - " for v in windowed(rows, "success")
-            )
-            lengths = {
-                k[7:]: sum(r[k] for r in rows[-20:] if not math.isnan(r[k])) / 20
-                for k in rows[-1]
-                if k.startswith("length_")
-            }
-            evaluation = sessions.evaluate_run(run, 200)
-            print(
-                f"\n{name} ({rule_file}, --meta {meta}): {seconds:.0f} s, "
-                f"{run.trainer.steps / seconds:,.0f} steps/s"
-            )
-            print(f"  success: {curve}")
-            if lengths:
-                print(
-                    "  mean option length (last 20 updates): "
-                    + ", ".join(f"{k} {v:.1f}" for k, v in lengths.items())
-                )
-            print(f"  evaluation: {evaluation}")
+            successes = [
+                train_one(name, rule_file, meta, args.steps, seed, out) for seed in args.seeds
+            ]
+            if len(successes) > 1:
+                mean = statistics.mean(successes)
+                half = 1.96 * statistics.stdev(successes) / math.sqrt(len(successes))
+                print(f"  over {len(successes)} seeds: {mean:.1%} ± {half:.1%} (95% interval)")
+
+
+def train_one(name: str, rule_file: str, meta: str, steps: int, seed: int, out: Path) -> float:
+    config = load(None, None, total_steps=steps, seed=seed, meta=meta)
+    run = sessions.create(ROOT / rule_file, config, out)
+    start = time.perf_counter()
+    rows = sessions.train(run)
+    seconds = time.perf_counter() - start
+    curve = " ".join(
+        f"{v:4.0%}" if not math.isnan(v) else "  - " for v in windowed(rows, "success")
+    )
+    lengths = {
+        k[7:]: sum(r[k] for r in rows[-20:] if not math.isnan(r[k])) / 20
+        for k in rows[-1]
+        if k.startswith("length_")
+    }
+    evaluation = sessions.evaluate_run(run, 200)
+    print(
+        f"\n{name} ({rule_file}, --meta {meta}, seed {seed}): {seconds:.0f} s, "
+        f"{run.trainer.steps / seconds:,.0f} steps/s"
+    )
+    print(f"  success: {curve}")
+    if lengths:
+        print(
+            "  mean option length (last 20 updates): "
+            + ", ".join(f"{k} {v:.1f}" for k, v in lengths.items())
+        )
+    print(f"  evaluation: {evaluation}")
+    return evaluation.success_rate
 
 
 if __name__ == "__main__":

@@ -184,3 +184,16 @@ def test_best_checkpoint_follows_a_window_of_episodes(tmp_path: Path) -> None:
     assert run.success_window({"episodes": 3, "success": 1.0}) > (window - 1) / window - 0.01
     rows = sessions.train(run)  # too short for a window: best is the final state
     assert len(rows) == 4 and (run.checkpoints / "best.pt").is_file()
+
+
+def test_tensorboard_gets_the_metrics_when_installed(tmp_path: Path) -> None:
+    pytest.importorskip("tensorboard")
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    run = make(META, tmp_path)
+    rows = sessions.train(run)
+    events = EventAccumulator(str(run.directory / "tensorboard"))
+    events.Reload()
+    entropy = events.Scalars("meta_entropy")  # defined every update (return needs an episode)
+    assert [e.step for e in entropy] == [r["steps"] for r in rows]
+    assert "share_to_target" in events.Tags()["scalars"]

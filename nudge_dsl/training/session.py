@@ -1,6 +1,7 @@
 """A training session on disk: the run directory, checkpoints, metrics and resume.
 
-A run directory holds `config.toml` (resolved), the rule file, `metrics.csv`, and
+A run directory holds `config.toml` (resolved), the rule file, `metrics.csv` (and
+`tensorboard/` when the package is installed), and
 `checkpoints/latest.pt` and `best.pt`, written atomically (temporary file, then rename)
 in a `torch.load(weights_only=True)`-safe format: tensors, numbers and strings only.
 """
@@ -300,6 +301,7 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
     rows: list[dict] = []
     metrics_path = session.directory / "metrics.csv"
     writer_state: dict = {}
+    board = tensorboard_writer(session.directory)
 
     def record(row: dict) -> None:
         rows.append(row)
@@ -310,6 +312,10 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
             if new:
                 writer.writeheader()
             writer.writerow(row)
+        if board is not None:
+            for key, value in row.items():
+                if key not in ("update", "steps") and not math.isnan(value):
+                    board.add_scalar(key, value, row["steps"])
         success = session.success_window(row)
         if not math.isnan(success) and success > session.best_success:
             session.best_success = success
@@ -325,10 +331,22 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
         latest = session.checkpoints / "latest.pt"
         kept = f"; the last good checkpoint is {latest}" if latest.exists() else ""
         raise TrainingError(f"{error}{kept}") from None
+    finally:
+        if board is not None:
+            board.close()
     save_checkpoint(session, "latest.pt")
     if not (session.checkpoints / "best.pt").exists():  # too short a run for a full window
         save_checkpoint(session, "best.pt")
     return rows
+
+
+def tensorboard_writer(directory: Path):
+    """A TensorBoard writer into RUN/tensorboard when `tensorboard` is installed, else None."""
+    try:
+        from torch.utils.tensorboard import SummaryWriter
+    except ImportError:  # optional: metrics.csv always has the same numbers
+        return None
+    return SummaryWriter(str(directory / "tensorboard"))
 
 
 def learned_rules(session: Session, min_weight: float | None = None, as_json=False):
