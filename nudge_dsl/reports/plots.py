@@ -142,8 +142,10 @@ def plot_learning_curves(runs: list[RunMetrics], path: Path) -> Path:
         axis.set_title(title)
         axis.grid(alpha=0.3)
     axes[0].set_ylim(0, 1)
-    axes[0].legend(fontsize=8)
-    figure.tight_layout()
+    handles, labels = axes[0].get_legend_handles_labels()
+    rows = math.ceil(len(labels) / 3)
+    figure.legend(handles, labels, loc="lower center", ncol=min(3, len(labels)), fontsize=8)
+    figure.tight_layout(rect=(0, 0.05 + 0.05 * rows, 1, 1))
     figure.savefig(path, dpi=110)
     plt.close(figure)
     return path
