@@ -188,17 +188,6 @@ class Agent(nn.Module):
         k = len(self.spec.options)
         return out[:, :k], out[:, k : 2 * k, 0], torch.sigmoid(out[:, 2 * k :, 0])
 
-    def acting_outputs(self, features: torch.Tensor):
-        """Actors and critics only: logits (B, K, A), values (B, K)."""
-        k = len(self.spec.options)
-        out = self.nets(features, slice(0, 2 * k))
-        return out[:, :k], out[:, k:, 0]
-
-    def terminations(self, features: torch.Tensor) -> torch.Tensor:
-        """Terminators only: β (B, K)."""
-        k = len(self.spec.options)
-        return torch.sigmoid(self.nets(features, slice(2 * k, 3 * k))[..., 0])
-
     # --- option checkpoints -----------------------------------------------------------
 
     def option_state(self, index: int) -> dict[str, torch.Tensor]:

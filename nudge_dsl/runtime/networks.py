@@ -50,16 +50,14 @@ class OptionMLPs(nn.Module):
         """Views of one option's weights then biases, layer by layer."""
         return [w[option] for w in self.weights] + [b[option] for b in self.biases]
 
-    def forward(self, x: torch.Tensor, nets: slice = slice(None)) -> torch.Tensor:
-        """(B, inputs) → (B, K', outputs) for the nets in `nets` (all by default)."""
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
         (first, *weights), (first_bias, *biases) = list(self.weights), list(self.biases)
-        first = first[nets]  # (K', in, out): one GEMM covers every first layer
-        count, inputs, width = first.shape
+        count, inputs, width = first.shape  # (K, in, out): one GEMM covers every first layer
         out = (x @ first.permute(1, 0, 2).reshape(inputs, count * width)).view(-1, count, width)
-        out = (out + first_bias[nets]).transpose(0, 1)  # (K', B, width)
+        out = (out + first_bias).transpose(0, 1)  # (K, B, width)
         for weight, bias in zip(weights, biases, strict=True):
-            out = torch.baddbmm(bias[nets, None, :], torch.tanh(out), weight[nets])
-        return out.transpose(0, 1)  # (B, K', out)
+            out = torch.baddbmm(bias[:, None, :], torch.tanh(out), weight)
+        return out.transpose(0, 1)  # (B, K, out)
 
 
 class RunningNorm(nn.Module):

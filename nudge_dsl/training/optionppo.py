@@ -326,7 +326,8 @@ class OptionPPO:
             )
         if acting is not None and len(acting["features"]):
             opt, count = config.option, len(acting["features"])
-            logits, values = agent.acting_outputs(acting["features"])
+            both = torch.cat([acting["features"], ending["features"]])  # one pass for s and s'
+            logits, values, betas = agent.option_outputs(both)
             rows = torch.arange(count)
             log_probs = torch.log_softmax(logits[rows, acting["option"]], dim=1)
             logp, entropy = losses.chosen(log_probs, acting["action"])
@@ -340,8 +341,7 @@ class OptionPPO:
                 - opt.entropy * entropy.mean()
             )
             if len(ending["features"]):
-                betas = agent.terminations(ending["features"])
-                beta = betas[torch.arange(len(betas)), ending["option"]]
+                beta = betas[count:][torch.arange(len(ending["features"])), ending["option"]]
                 terms["terminator"] = (
                     losses.terminator_loss(
                         beta,
