@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 import torch
 
-from nudge_dsl.training.advantages import option_advantages, smdp_targets
+from nudge_dsl.training.advantages import inner_option_targets, option_advantages, smdp_targets
 from nudge_dsl.training.losses import clipped, terminator_loss
 
 
@@ -74,3 +74,50 @@ def test_clipped_surrogate_and_terminator_loss() -> None:
     assert clipped(ratio, advantage, 0.2).tolist() == pytest.approx([0.5, 1.2])
     loss = terminator_loss(torch.tensor([0.6]), torch.tensor([0.5]), torch.tensor([0.1]), -0.2, 0.2)
     assert float(loss) == pytest.approx(-0.12)  # ratio 1.2, −(A + ξ) = 0.1
+
+
+def inner(
+    arrival,
+    next_values,
+    child_ends,
+    option_ends,
+    terminated=(0, 0, 0, 0),
+    truncated=(0, 0, 0, 0),
+    lam=0.0,
+):
+    return (
+        inner_option_targets(
+            column(1, 1, 1, 1),
+            column(*arrival),
+            column(*next_values),
+            flags(*child_ends),
+            flags(*option_ends),
+            flags(*terminated),
+            flags(*truncated),
+            flags(1, 1, 1, 1),
+            gamma=0.5,
+            lam=lam,
+        )
+        .squeeze(1)
+        .tolist()
+    )
+
+
+def test_an_option_over_options_discounts_over_its_childs_arc() -> None:
+    # the child runs t0–t1 (stops after t1), a second child t2–t3; U after t1 is 8, after t3 is 4
+    z = inner([0, 8, 0, 4], [0, 0, 0, 2], [0, 1, 0, 1], [0, 0, 0, 1])
+    assert z == [1 + 0.5 * 1 + 0.25 * 8, 1 + 0.5 * 8, 1 + 0.5 * 1 + 0.25 * 4, 1 + 0.5 * 4]
+
+
+def test_an_option_over_options_bootstraps_mid_arc_with_its_own_value() -> None:
+    # the rollout ends while the child still runs: continue with V_ω(s_T) = 6, not U
+    z = inner([0, 0, 0, 99], [0, 0, 0, 6], [0, 0, 0, 0], [0, 0, 0, 0])
+    assert z == [1 + 0.5 * z[1], 1 + 0.5 * z[2], 1 + 0.5 * z[3], 1 + 0.5 * 6]
+
+
+def test_an_option_over_options_stops_at_termination_and_mixes_with_lambda() -> None:
+    z = inner([0, 8, 0, 4], [0, 0, 0, 2], [0, 1, 0, 1], [0, 0, 0, 0], terminated=(0, 0, 0, 1))
+    assert z[3] == 1.0  # terminal: nothing after
+    mixed = inner([0, 8, 0, 4], [0, 0, 0, 2], [0, 1, 0, 1], [0, 0, 0, 1], lam=1.0)
+    assert mixed[1] == 1 + 0.5 * mixed[2]  # λ = 1: the option runs on, so its next arc counts
+    assert mixed[3] == 1 + 0.5 * 4  # it stopped after t3: U only

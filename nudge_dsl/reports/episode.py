@@ -11,6 +11,7 @@ import torch
 
 from nudge_dsl.compiler.explain import AtomExplanation, explain
 from nudge_dsl.runtime.agent import sampler
+from nudge_dsl.runtime.hierarchy import Hierarchy
 from nudge_dsl.runtime.policies import LogicPolicy
 from nudge_dsl.training.session import Session, make_env
 
@@ -20,7 +21,7 @@ class Frame:
     step: int
     picture: str | None  # the environment's text rendering before the action
     decided: bool  # the meta policy chose at this step
-    choice: str  # the option (or, flat, the action head's choice) in force
+    choice: str  # the options in force, top level first (or, flat, the meta choice)
     probabilities: tuple[tuple[str, float], ...]  # the meta distribution, at decisions
     action: str
     reward: float
@@ -34,11 +35,15 @@ def episode(session: Session, seed: int, explain_decisions: bool = False) -> Ite
     env = make_env(program, session.env_keywords, render_mode="ansi")
     actions = program.environment.actions
     names = agent.spec.choices
+    options = [o.name for o in agent.spec.options]
+    hierarchy = Hierarchy(agent, 1) if options else None
     obs, _ = env.reset(seed=seed)
     choice, needs, step, done = 0, True, 0, False
     while not done:
         picture = env.render() if getattr(env, "render_mode", None) == "ansi" else None
         batch = torch.as_tensor(obs).unsqueeze(0)
+        if hierarchy is not None:
+            needs = bool(hierarchy.meta_needed[0])
         decided, probabilities, explanations = needs, (), ()
         if needs:
             inputs = agent.meta_inputs(batch)
@@ -47,28 +52,23 @@ def episode(session: Session, seed: int, explain_decisions: bool = False) -> Ite
             probabilities = tuple(zip(names, log_probs.exp()[0].tolist(), strict=True))
             if explain_decisions and isinstance(agent.meta, LogicPolicy):
                 explanations = _explain(agent.meta, inputs)
-        if agent.spec.options:
+        if hierarchy is not None:
             logits, _, _ = agent.option_outputs(agent.features(batch))
-            local = int(sampler(torch.log_softmax(logits[0, choice], dim=0)).sample())
-            action = int(agent.option_actions[choice, local])
+            taken = hierarchy.act(torch.tensor([choice]), logits)
+            action = int(taken.action[0])
+            running = " › ".join(options[i] for i in taken.option[0].tolist())
         else:
-            action = int(agent.choice_actions[choice])
+            action, running = int(agent.choice_actions[choice]), names[choice]
         obs, reward, terminated, truncated, _ = env.step(action)
         done = bool(terminated or truncated)
         yield Frame(
-            step,
-            picture,
-            decided,
-            names[choice],
-            probabilities,
-            actions[action],
-            float(reward),
+            step, picture, decided, running, probabilities, actions[action], float(reward),
             explanations,
-        )
+        )  # fmt: skip
         step += 1
-        if agent.spec.options:
+        if hierarchy is not None:
             _, _, beta = agent.option_outputs(agent.features(torch.as_tensor(obs).unsqueeze(0)))
-            needs = bool(torch.rand(()) < beta[0, choice])
+            hierarchy.stop(beta, torch.tensor([done]))
     env.close()
 
 

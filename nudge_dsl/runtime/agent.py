@@ -18,6 +18,7 @@ from .networks import OptionMLPs, RunningNorm, mlp
 from .policies import LogicPolicy, NeuralPolicy
 
 OPTION_PARTS = ("actor", "critic", "terminator")
+MASKED_LOGIT = -1e9  # finite, so p·log p stays 0 for a padded choice
 
 
 def sampler(logits: torch.Tensor) -> Categorical:
@@ -33,9 +34,15 @@ class AgentError(ValueError):
 class OptionSpec:
     name: str
     hidden: tuple[int, ...]
-    actions: tuple[int, ...]  # env action index of each choice
+    actions: tuple[int, ...]  # env action index of each choice, for an option over actions
     checkpoint: str | None
     frozen: tuple[str, ...]
+    children: tuple[int, ...] = ()  # option index of each choice, for an option over options
+    level: int = 0  # 0: chosen by the meta policy; level + 1: chosen by an option of `level`
+
+    @property
+    def choices(self) -> tuple[int, ...]:
+        return self.children or self.actions
 
 
 @dataclass(frozen=True)
@@ -53,6 +60,11 @@ class AgentSpec:
     @property
     def flat(self) -> bool:
         return not self.options
+
+    @property
+    def depth(self) -> int:
+        """Levels of options between the meta policy and the actions (0 when flat)."""
+        return 1 + max((o.level for o in self.options), default=-1)
 
 
 def describe(program: TypedProgram, meta: str, observation_size: int) -> AgentSpec:
@@ -76,14 +88,12 @@ def describe(program: TypedProgram, meta: str, observation_size: int) -> AgentSp
             meta, heads, targets, env.actions, (), observation_size, count, tuple(range(count))
         )
     names = [o.signature.name for o in options]
+    where = {o.signature.name: f"{program.source.name}:{o.span.line}" for o in options}
+    over = {o.signature.name: [c.value for c in o.choices] for o in options}
+    levels = _option_levels(over, where)
     specs = []
     for decl in options:
-        over = [c.value for c in decl.choices]
-        if any(c in names for c in over):
-            raise AgentError(
-                f"{program.source.name}:{decl.span.line}: option `{decl.signature.name}` "
-                "chooses over options; the trainer runs one level of options over actions"
-            )
+        name = decl.signature.name
         keywords = {k.name: k.value for k in decl.keywords}
         frozen = keywords.get("frozen", False)
         parts = (
@@ -96,30 +106,76 @@ def describe(program: TypedProgram, meta: str, observation_size: int) -> AgentSp
         checkpoint = keywords.get("checkpoint")
         if checkpoint is not None:
             checkpoint = str((program.source.directory / checkpoint).resolve())
+        inner = over[name][0] in names
         specs.append(
             OptionSpec(
-                decl.signature.name,
+                name,
                 tuple(keywords.get("hidden", (16, 16))),
-                tuple(env.actions.index(a) for a in over),
+                () if inner else tuple(env.actions.index(a) for a in over[name]),
                 checkpoint,
                 parts,
+                tuple(names.index(c) for c in over[name]) if inner else (),
+                levels[name],
             )
         )
-    shapes = {(s.hidden, len(s.actions)) for s in specs}
-    if len(shapes) > 1:
+    hidden = {s.hidden for s in specs}
+    if len(hidden) > 1:
         raise AgentError(
-            f"{program.source.name}: all options need the same `hidden` sizes and number of "
-            f"choices to run batched; found {sorted(shapes)}"
+            f"{program.source.name}: all options need the same `hidden` sizes to run batched; "
+            f"found {sorted(hidden)}"
         )
+    roots = [s.name for s in specs if s.level == 0]  # the checker refuses rules for the rest
     return AgentSpec(
         meta,
-        tuple(names),
-        tuple(range(len(names))),
-        tuple(names),
+        tuple(roots),
+        tuple(range(len(roots))),
+        tuple(roots),
         tuple(specs),
         observation_size,
         len(env.actions),
     )
+
+
+def _option_levels(over: dict[str, list[str]], where: dict[str, str]) -> dict[str, int]:
+    """Each option's level; every path from the meta policy to an action must be as long."""
+    for name, choices in over.items():
+        kinds = {c in over for c in choices}
+        if len(kinds) > 1:
+            raise AgentError(
+                f"{where[name]}: option `{name}` chooses among both options and actions; "
+                "give it only options or only actions (wrap the actions in an option)"
+            )
+    parents: dict[str, str] = {}
+    for name, choices in over.items():
+        for child in (c for c in choices if c in over):
+            if child in parents:
+                raise AgentError(
+                    f"{where[child]}: option `{child}` is chosen by both `{parents[child]}` "
+                    f"and `{name}`; an option has one parent (declare a copy for the other)"
+                )
+            parents[child] = name
+    levels: dict[str, int] = {}
+    for name in over:
+        chain, node = [name], name
+        while node in parents:
+            node = parents[node]
+            if node in chain:
+                raise AgentError(
+                    f"{where[name]}: options choose each other in a cycle: "
+                    + " → ".join([*chain, node])
+                )
+            chain.append(node)
+        levels[name] = len(chain) - 1
+    leaves = {levels[n] for n, choices in over.items() if choices[0] not in over}
+    if len(leaves) > 1:
+        deepest = max(levels, key=levels.get)
+        shallow = min((n for n in over if over[n][0] not in over), key=levels.get)
+        raise AgentError(
+            f"{where[shallow]}: option `{shallow}` reaches actions after {levels[shallow] + 1} "
+            f"level(s) of options, `{deepest}` after {levels[deepest] + 1}; every path from the "
+            "meta policy to the actions must pass the same number of options"
+        )
+    return levels
 
 
 class Agent(nn.Module):
@@ -146,11 +202,18 @@ class Agent(nn.Module):
         )
         if spec.options:
             count, hidden = len(spec.options), spec.options[0].hidden
-            width = len(spec.options[0].actions)
+            width = max(len(o.choices) for o in spec.options)
             # actors, critics and terminators of all options: 3K nets of one shape
             self.nets = OptionMLPs(len(OPTION_PARTS) * count, size, hidden, width)
-            actions = torch.tensor([o.actions for o in spec.options], dtype=torch.long)
-            self.register_buffer("option_actions", actions, False)
+            padded = [list(o.choices) + [0] * (width - len(o.choices)) for o in spec.options]
+            mask = [[i < len(o.choices) for i in range(width)] for o in spec.options]
+            # each option's choices: env actions, or child options for an option over options
+            self.register_buffer("option_actions", torch.tensor(padded), False)
+            self.register_buffer("choice_mask", torch.tensor(mask), False)
+            names = [o.name for o in spec.options]
+            roots = [names.index(choice) for choice in spec.choices]  # meta choice → option
+            self.register_buffer("root_options", torch.tensor(roots), False)
+            self.masked = not all(all(row) for row in mask)
             for index, option in enumerate(spec.options):
                 if option.checkpoint and load_checkpoints:
                     self.load_option(index, option.checkpoint)
@@ -186,7 +249,10 @@ class Agent(nn.Module):
         """Every option on every observation: logits (B, K, A), values (B, K), β (B, K)."""
         out = self.nets(features)
         k = len(self.spec.options)
-        return out[:, :k], out[:, k : 2 * k, 0], torch.sigmoid(out[:, 2 * k :, 0])
+        logits = out[:, :k]
+        if self.masked:  # options with fewer choices than the widest: padding never chosen
+            logits = logits.masked_fill(~self.choice_mask, MASKED_LOGIT)
+        return logits, out[:, k : 2 * k, 0], torch.sigmoid(out[:, 2 * k :, 0])
 
     # --- option checkpoints -----------------------------------------------------------
 

@@ -7,6 +7,11 @@ bootstrapped on truncation and at the end of the rollout.
 
 Options (GAEO): δ_t = r_t + γ U(s_{t+1}) − V_ω(s_t) with the value upon arrival
 U = (1 − β(s')) V_ω(s') + β(s') V_meta(s'); A_t = δ_t + γλ A_{t+1} while the option runs.
+Deeper down, V_meta is replaced by W(s'), what the parent option is worth when its child
+stops: W = (1 − β_parent(s')) V_parent(s') + β_parent(s') W_parent(s').
+
+Options over options: an option's pick is a child's whole execution, so its targets are
+SMDP targets like the meta policy's, over the arcs of its children (`inner_option_targets`).
 """
 
 from __future__ import annotations
@@ -62,3 +67,33 @@ def option_advantages(
         running = torch.where(valid[t], running, 0.0)
         advantages[t] = running
     return advantages
+
+
+def inner_option_targets(
+    rewards: torch.Tensor,  # (T, N)
+    arrival: torch.Tensor,  # (T, N): U(s_{t+1}) = (1 − β) V_ω + β W, on s_{t+1}
+    next_values: torch.Tensor,  # (T, N): V_ω(s_{t+1}), the bootstrap mid-arc at the end
+    child_ends: torch.Tensor,  # (T, N) bool: the option's child stopped after t
+    option_ends: torch.Tensor,  # (T, N) bool: the option itself stopped after t
+    terminated: torch.Tensor,
+    truncated: torch.Tensor,
+    valid: torch.Tensor,
+    gamma: float,
+    lam: float,
+) -> torch.Tensor:
+    """Z_t for an option over options: rewards discounted inside a child's arc; at its end
+    U(s'), λ-mixed with the option's next arc while the option runs on; 0 after termination."""
+    steps = rewards.shape[0]
+    targets = torch.zeros_like(rewards)
+    following = arrival[steps - 1]  # bootstrap at the end of the rollout
+    for t in reversed(range(steps)):
+        over = terminated[t] | truncated[t]
+        after_arc = torch.where(
+            option_ends[t] | over, arrival[t], (1 - lam) * arrival[t] + lam * following
+        )
+        after_arc = torch.where(terminated[t], torch.zeros_like(after_arc), after_arc)
+        inside = following if t < steps - 1 else next_values[t]
+        continuation = torch.where(child_ends[t] | over, after_arc, inside)
+        targets[t] = torch.where(valid[t], rewards[t] + gamma * continuation, 0.0)
+        following = targets[t]
+    return targets

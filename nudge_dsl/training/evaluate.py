@@ -18,6 +18,7 @@ import numpy as np
 import torch
 
 from nudge_dsl.runtime.agent import Agent, sampler
+from nudge_dsl.runtime.hierarchy import Hierarchy
 
 Z_95 = 1.96
 
@@ -30,7 +31,7 @@ Watcher = Callable[[torch.Tensor, torch.Tensor, torch.Tensor], None]
 @dataclass(frozen=True)
 class OptionUsage:
     name: str
-    share: float  # of all steps
+    share: float  # of all steps (the options of one level add up to 1)
     mean_length: float  # steps per execution
     termination_rate: float  # executions ended per step run
 
@@ -92,16 +93,17 @@ def evaluate(
     """`env` is a vector env of `episodes` environments."""
     obs = torch.as_tensor(env.reset(seed=seed)[0])
     n, k = episodes, len(agent.spec.options)
-    rows = torch.arange(n)
+    hierarchy = Hierarchy(agent, n) if k else None
     finished = np.zeros(n, bool)
     success = np.zeros(n, bool)
     returns, lengths = np.zeros(n), np.zeros(n)
-    choice = torch.zeros(n, dtype=torch.long)
-    needs = torch.ones(n, dtype=torch.bool)
+    choice = torch.zeros(n, dtype=torch.long)  # the meta choice in force
+    flat_needs = torch.ones(n, dtype=torch.bool)
     option_steps, option_runs = np.zeros(max(k, 1)), np.zeros(max(k, 1))
     entropies: list[torch.Tensor] = []
     while not finished.all():
         live = ~finished
+        needs = hierarchy.meta_needed if k else flat_needs
         deciding = needs & torch.as_tensor(live)
         inputs = agent.meta_inputs(obs)
         log_probs = agent.meta_log_probs(inputs)
@@ -117,10 +119,9 @@ def evaluate(
         choice = torch.where(needs, picked, choice)
         if k:
             logits, _, _ = agent.option_outputs(agent.features(obs))
-            acting = sampler(torch.log_softmax(logits[rows, choice], dim=1))
-            local = acting.logits.argmax(dim=1) if greedy else acting.sample()
-            action = agent.option_actions[choice, local]
-            np.add.at(option_steps, choice.numpy()[live], 1)
+            step = hierarchy.act(choice, logits, greedy)
+            action, running = step.action, step.option.numpy()
+            np.add.at(option_steps, running[live].ravel(), 1)
         else:
             action = agent.choice_actions[choice]
         obs, reward, terminated, truncated, _ = env.step(action.numpy())
@@ -132,12 +133,13 @@ def evaluate(
         finished |= done
         if k:
             _, _, beta = agent.option_outputs(agent.features(obs))
-            needs = (torch.rand(n) < beta[rows, choice]) | torch.as_tensor(done)
-            np.add.at(option_runs, choice.numpy()[live & needs.numpy()], 1)  # executions ended
+            ended = hierarchy.stop(beta, torch.as_tensor(done)).numpy()
+            np.add.at(option_runs, running[live[:, None] & ended], 1)  # executions ended
+    steps = lengths.sum()
     usage = tuple(
         OptionUsage(
             option.name,
-            float(option_steps[i] / option_steps.sum()) if option_steps.sum() else 0.0,
+            float(option_steps[i] / steps) if steps else 0.0,
             float(option_steps[i] / option_runs[i]) if option_runs[i] else math.nan,
             float(option_runs[i] / option_steps[i]) if option_steps[i] else math.nan,
         )

@@ -19,6 +19,7 @@ import numpy as np
 import torch
 
 from nudge_dsl.runtime.agent import Agent, sampler
+from nudge_dsl.runtime.hierarchy import Hierarchy
 from nudge_dsl.runtime.networks import RunningNorm
 
 from . import advantages, losses
@@ -31,19 +32,23 @@ class TrainingError(RuntimeError):
 
 @dataclass
 class Rollout:
-    obs: torch.Tensor  # (T, N, D)
+    """T steps of N environments; option fields have a last axis of D levels (1 when flat)."""
+
+    obs: torch.Tensor  # (T, N, obs)
     meta_input: torch.Tensor  # (T, N, ·): what the meta policy read (V0 for a logic policy)
-    next_obs: torch.Tensor  # (T, N, D): s_{t+1}, the final observation on episode end
+    next_obs: torch.Tensor  # (T, N, obs): s_{t+1}, the final observation on episode end
     decision: torch.Tensor  # (T, N) bool: the meta policy chose at t
     choice: torch.Tensor  # (T, N): the meta choice in force at t
     meta_logp: torch.Tensor
     meta_value: torch.Tensor  # (T + 1, N)
-    option_action: torch.Tensor  # (T, N): the action index within the option's choices
+    option: torch.Tensor  # (T, N, D): the option running at each level
+    decided: torch.Tensor  # (T, N, D) bool: that option picked its child or action at t
+    option_action: torch.Tensor  # (T, N, D): the pick's index among the option's choices
     option_logp: torch.Tensor
-    option_value: torch.Tensor  # (T, N) V_ω(s_t) of the active option
-    next_option_value: torch.Tensor  # (T, N) V_ω(s_{t+1})
-    next_beta: torch.Tensor  # (T, N) β_ω(s_{t+1})
-    option_ended: torch.Tensor  # (T, N) bool
+    option_value: torch.Tensor  # (T, N, D) V_ω(s_t)
+    next_option_value: torch.Tensor  # (T, N, D) V_ω(s_{t+1})
+    next_beta: torch.Tensor  # (T, N, D) β_ω(s_{t+1})
+    option_ended: torch.Tensor  # (T, N, D) bool: the option stopped after t
     reward: torch.Tensor  # (T, N), normalised when configured
     terminated: torch.Tensor
     truncated: torch.Tensor
@@ -77,13 +82,14 @@ class OptionPPO:
         n = config.num_envs
         self.rows = torch.arange(n)
         self.obs = None
-        self.choice = torch.zeros(n, dtype=torch.long)
+        self.hierarchy = Hierarchy(agent, n) if self.options else None
+        self.choice = torch.zeros(n, dtype=torch.long)  # the meta choice in force
         self.needs_decision = torch.ones(n, dtype=torch.bool)
         self.resetting = torch.zeros(n, dtype=torch.bool)
         self.discounted = torch.zeros(n, dtype=torch.float64)
         self.episode_return = np.zeros(n)
         self.episode_length = np.zeros(n, dtype=np.int64)
-        self.arc_length = np.zeros(n, dtype=np.int64)
+        self.arc_length = np.zeros((n, max(agent.spec.depth, 1)), dtype=np.int64)
         self.stats = self._fresh_statistics()
 
     # --- set-up -------------------------------------------------------------------------
@@ -130,7 +136,7 @@ class OptionPPO:
 
     @torch.no_grad()
     def collect(self) -> Rollout:
-        config, agent = self.config, self.agent
+        config, agent, hierarchy = self.config, self.agent, self.hierarchy
         steps, n = config.rollout_length, config.num_envs
         record: dict[str, list[torch.Tensor]] = {name: [] for name in Rollout.__dataclass_fields__}
         features = agent.features(self.obs)
@@ -142,22 +148,25 @@ class OptionPPO:
             dist = sampler(agent.meta_log_probs(meta_input))
             sampled = dist.sample()
             self.stats.meta_entropy.append(float(dist.entropy().mean()))
-            decide = self.needs_decision & valid
-            choice = torch.where(self.needs_decision, sampled, self.choice)
-            record["meta_logp"].append(dist.log_prob(choice))
+            needed = hierarchy.meta_needed if self.options else self.needs_decision
+            decide = needed & valid
+            choice = torch.where(needed, sampled, self.choice)
             record["meta_value"].append(agent.meta_value(features))
             if self.options:
                 logits, values, _ = outputs
-                acting = sampler(torch.log_softmax(logits[self.rows, choice], dim=1))
-                local = acting.sample()
-                action = agent.option_actions[choice, local]
-                record["option_logp"].append(acting.log_prob(local))
-                record["option_value"].append(values[self.rows, choice])
+                step = hierarchy.act(choice, logits)
+                action, running = step.action, step.option
+                record["decided"].append(step.decided)
+                record["option_action"].append(step.local)
+                record["option_logp"].append(step.log_prob)
+                record["option_value"].append(values.gather(1, running))
             else:
-                local = torch.zeros(n, dtype=torch.long)
                 action = agent.choice_actions[choice]
-                record["option_logp"].append(torch.zeros(n))
-                record["option_value"].append(torch.zeros(n))
+                running = torch.zeros(n, 1, dtype=torch.long)
+                for name in ("option_action", "option_logp", "option_value"):
+                    record[name].append(torch.zeros(n, 1))
+                record["decided"].append(torch.ones(n, 1, dtype=torch.bool))
+            record["meta_logp"].append(dist.log_prob(choice))
             next_obs, reward, terminated, truncated, _ = self.env.step(action.numpy())
             next_obs = torch.as_tensor(next_obs)
             terminated = torch.as_tensor(terminated) & valid
@@ -168,15 +177,15 @@ class OptionPPO:
             if self.options:
                 outputs = agent.option_outputs(features)
                 _, next_values, next_betas = outputs
-                beta = next_betas[self.rows, choice]
-                ended = (torch.rand(n) < beta) | done
-                record["next_option_value"].append(next_values[self.rows, choice])
+                beta = next_betas.gather(1, running)
+                ended = hierarchy.stop(next_betas, done)
+                record["next_option_value"].append(next_values.gather(1, running))
                 record["next_beta"].append(beta)
             else:  # flat: every step is a decision
-                ended, beta = torch.ones(n, dtype=torch.bool), torch.ones(n)
-                record["next_option_value"].append(torch.zeros(n))
+                ended, beta = torch.ones(n, 1, dtype=torch.bool), torch.ones(n, 1)
+                record["next_option_value"].append(torch.zeros(n, 1))
                 record["next_beta"].append(beta)
-            self._count(valid, choice, ended, reward, done, terminated, beta)
+            self._count(valid, running, ended, reward, done, terminated, beta)
             self.discounted = self.discounted * config.gamma * (~done) + reward
             if config.normalize_rewards:
                 self.reward_norm.update(self.discounted[valid])
@@ -187,7 +196,7 @@ class OptionPPO:
                 ("next_obs", next_obs),
                 ("decision", decide),
                 ("choice", choice),
-                ("option_action", local),
+                ("option", running),
                 ("option_ended", ended),
                 ("reward", reward.float()),
                 ("terminated", terminated),
@@ -196,25 +205,29 @@ class OptionPPO:
             ):
                 record[name].append(value)
             self.choice = choice
-            self.needs_decision = ended | ~valid
+            if self.options:
+                hierarchy.restart(~valid)  # the autoreset step: fresh options next time
+            else:
+                self.needs_decision = ended[:, 0] | ~valid
             self.resetting = done
             self.obs = next_obs
         record["meta_value"].append(agent.meta_value(features))
         self.steps += steps * n
         return Rollout(**{name: torch.stack(values) for name, values in record.items()})
 
-    def _count(self, valid, choice, ended, reward, done, terminated, beta) -> None:
+    def _count(self, valid, running, ended, reward, done, terminated, beta) -> None:
         v = valid.numpy()
         self.episode_return += np.where(v, reward.numpy(), 0.0)
         self.episode_length += v
         if self.options:
-            c, e = choice.numpy(), ended.numpy() & v
-            np.add.at(self.stats.option_steps, c[v], 1)
-            np.add.at(self.stats.option_beta, c[v], beta.numpy()[v])
-            self.arc_length += v
-            np.add.at(self.stats.option_arcs, c[e], 1)
-            np.add.at(self.stats.option_arc_steps, c[e], self.arc_length[e])
-            self.arc_length[e] = 0
+            for level in range(running.shape[1]):
+                c, e = running[:, level].numpy(), ended[:, level].numpy() & v
+                np.add.at(self.stats.option_steps, c[v], 1)
+                np.add.at(self.stats.option_beta, c[v], beta[:, level].numpy()[v])
+                self.arc_length[:, level] += v
+                np.add.at(self.stats.option_arcs, c[e], 1)
+                np.add.at(self.stats.option_arc_steps, c[e], self.arc_length[e, level])
+                self.arc_length[e, level] = 0
         finished = done.numpy()
         for i in np.flatnonzero(finished):
             self.stats.returns.append(float(self.episode_return[i]))
@@ -232,7 +245,7 @@ class OptionPPO:
         agent.obs_norm.update(rollout.obs[valid])
         with torch.no_grad():
             features = agent.features(rollout.obs)  # with the updated normaliser
-            arc_ends = rollout.option_ended | rollout.terminated | rollout.truncated
+            arc_ends = rollout.option_ended[..., 0] | rollout.terminated | rollout.truncated
             targets = advantages.smdp_targets(
                 rollout.reward,
                 rollout.meta_value,
@@ -253,34 +266,7 @@ class OptionPPO:
             }
             batches = [meta]
             if self.options:
-                option_adv = advantages.option_advantages(
-                    rollout.reward,
-                    rollout.option_value,
-                    rollout.next_option_value,
-                    rollout.meta_value[1:],
-                    rollout.next_beta,
-                    ~arc_ends,
-                    rollout.terminated,
-                    valid,
-                    config.gamma,
-                    config.gae_lambda,
-                )
-                acting = {
-                    "features": features[valid],
-                    "option": rollout.choice[valid],
-                    "action": rollout.option_action[valid],
-                    "logp": rollout.option_logp[valid],
-                    "advantage": option_adv[valid],
-                    "target": (option_adv + rollout.option_value)[valid],
-                }
-                stopping = valid & ~(rollout.terminated | rollout.truncated)
-                ending = {
-                    "features": agent.features(rollout.next_obs[stopping]),
-                    "option": rollout.choice[stopping],
-                    "beta": rollout.next_beta[stopping],
-                    "advantage": (rollout.next_option_value - rollout.meta_value[1:])[stopping],
-                }
-                batches += [acting, ending]
+                batches += self._option_batches(rollout, features)
         chunks = max(1, config.steps_per_update // config.batch_size)
         totals: dict[str, float] = {}
         for _ in range(config.epochs):
@@ -307,6 +293,60 @@ class OptionPPO:
                     totals[name] = totals.get(name, 0.0) + share
         self.update += 1
         return totals
+
+    def _option_batches(self, rollout: Rollout, features: torch.Tensor) -> list[dict]:
+        """Every level's picks (for the actors and critics) and stopping points (for the
+        terminators), as one acting batch and one ending batch over all options."""
+        config, agent = self.config, self.agent
+        over = rollout.terminated | rollout.truncated
+        valid = rollout.valid
+        next_features = agent.features(rollout.next_obs)
+        depth = rollout.option.shape[2]
+        above = rollout.meta_value[1:]  # W: what the level above is worth on s_{t+1}
+        acting, ending = [], []
+        for level in range(depth):
+            value = rollout.option_value[..., level]
+            next_value = rollout.next_option_value[..., level]
+            beta = rollout.next_beta[..., level]
+            ended = rollout.option_ended[..., level]
+            if level == depth - 1:  # over actions: a pick every step (GAEO)
+                advantage = advantages.option_advantages(
+                    rollout.reward, value, next_value, above, beta, ~(ended | over),
+                    rollout.terminated, valid, config.gamma, config.gae_lambda,
+                )  # fmt: skip
+                target = advantage + value
+                picks, stops = valid, valid & ~over
+            else:  # over options: a pick per child execution (SMDP)
+                child_ended = rollout.option_ended[..., level + 1]
+                arrival = (1 - beta) * next_value + beta * above
+                target = advantages.inner_option_targets(
+                    rollout.reward, arrival, next_value, child_ended, ended,
+                    rollout.terminated, rollout.truncated, valid, config.gamma, config.gae_lambda,
+                )  # fmt: skip
+                advantage = target - value
+                picks = valid & rollout.decided[..., level]
+                stops = valid & ~over & child_ended
+            option = rollout.option[..., level]
+            acting.append(
+                {
+                    "features": features[picks],
+                    "option": option[picks],
+                    "action": rollout.option_action[..., level][picks],
+                    "logp": rollout.option_logp[..., level][picks],
+                    "advantage": advantage[picks],
+                    "target": target[picks],
+                }
+            )
+            ending.append(
+                {
+                    "features": next_features[stops],
+                    "option": option[stops],
+                    "beta": beta[stops],
+                    "advantage": (next_value - above)[stops],
+                }
+            )
+            above = (1 - beta) * next_value + beta * above
+        return [_concatenated(acting), _concatenated(ending)]
 
     def _losses(self, meta, acting=None, ending=None) -> dict[str, torch.Tensor]:
         config, agent = self.config, self.agent
@@ -370,7 +410,7 @@ class OptionPPO:
             "length": float(np.mean(stats.lengths)) if stats.lengths else math.nan,
             "meta_entropy": float(np.mean(stats.meta_entropy)) if stats.meta_entropy else math.nan,
         }
-        total = stats.option_steps.sum()
+        total = stats.option_steps.sum() / max(self.agent.spec.depth, 1)  # steps per level
         for k, name in enumerate(names):
             row[f"share_{name}"] = float(stats.option_steps[k] / total) if total else 0.0
             arcs = stats.option_arcs[k]
@@ -379,6 +419,12 @@ class OptionPPO:
             row[f"beta_{name}"] = float(stats.option_beta[k] / steps) if steps else math.nan
         self.stats = self._fresh_statistics()
         return row
+
+
+def _concatenated(parts: list[dict]) -> dict:
+    if len(parts) == 1:
+        return parts[0]
+    return {key: torch.cat([part[key] for part in parts]) for key in parts[0]}
 
 
 def run(trainer: OptionPPO, on_update: Callable[[dict[str, float]], None]) -> None:

@@ -44,6 +44,11 @@ def pretrain(
         )
     index = names.index(option)
     target = full.options[index]
+    if target.children:
+        raise SessionError(
+            f"{rule_file}: option `{option}` chooses among options; pretrain the options "
+            "below it (those over actions) instead"
+        )
     flat = AgentSpec(
         "neural",
         (),

@@ -29,7 +29,7 @@ from . import config as configuration
 from .config import TrainConfig
 from .optionppo import OptionPPO, TrainingError, run
 
-CHECKPOINT_FORMAT = 1
+CHECKPOINT_FORMAT = 2  # 2: the option hierarchy's state per level
 BEST_WINDOW = 200  # episodes behind the success that picks `best.pt`: one update's few are noise
 
 
@@ -238,6 +238,15 @@ def checkpoint_state(session: Session) -> dict:
             "episode_return": torch.from_numpy(trainer.episode_return),
             "episode_length": torch.from_numpy(trainer.episode_length),
             "arc_length": torch.from_numpy(trainer.arc_length),
+            **(
+                {
+                    "option": trainer.hierarchy.option,
+                    "local": trainer.hierarchy.local,
+                    "needs": trainer.hierarchy.needs,
+                }
+                if trainer.hierarchy is not None
+                else {}
+            ),
         },
         "env": env.state_dict() if hasattr(env, "state_dict") else {},
         "torch_rng": torch.get_rng_state(),
@@ -285,6 +294,10 @@ def load_checkpoint(session: Session, path: Path, agent_only: bool = False) -> N
     trainer.episode_return = rollout["episode_return"].numpy().copy()
     trainer.episode_length = rollout["episode_length"].numpy().copy()
     trainer.arc_length = rollout["arc_length"].numpy().copy()
+    if trainer.hierarchy is not None:
+        hierarchy = trainer.hierarchy
+        hierarchy.option, hierarchy.local = rollout["option"], rollout["local"]
+        hierarchy.needs = rollout["needs"]
     env = trainer.env.unwrapped if hasattr(trainer.env, "unwrapped") else trainer.env
     if state["env"] and hasattr(env, "load_state_dict"):
         env.load_state_dict(state["env"])
