@@ -440,7 +440,7 @@ def evaluate(
     deterministic: Annotated[
         bool, typer.Option(help="Take the most probable choice and action (β still sampled).")
     ] = False,
-    seed: Annotated[int, typer.Option(help="Seed of the evaluation episodes.")] = 10_000,
+    seed: Annotated[int, typer.Option(min=0, help="Seed of the evaluation episodes.")] = 10_000,
     output_format: FormatOption = OutputFormat.text,
 ) -> None:
     """Evaluate a run: return with a 95% interval, success, length, and option usage."""
@@ -521,15 +521,19 @@ def graph(
         text = graphs.to_mermaid(drawn)
     if output is None:
         typer.echo(text, nl=False)
-    else:
+        return
+    try:
         output.write_text(text, encoding="utf-8")
-        typer.echo(f"wrote {output}")
+    except OSError as error:
+        typer.echo(f"error: cannot write {output}: {error.strerror}", err=True)
+        raise typer.Exit(1) from None
+    typer.echo(f"wrote {output}")
 
 
 @app.command(epilog="Example: nudge play runs/meetingroom-logic-seed0-... --seed 3 --explain")
 def play(
     run_dir: RunDir,
-    seed: Annotated[int, typer.Option(help="Seed of the episode.")] = 0,
+    seed: Annotated[int, typer.Option(min=0, help="Seed of the episode.")] = 0,
     explain: Annotated[
         bool, typer.Option(help="At each meta decision, show the rule instances behind it.")
     ] = False,
@@ -560,7 +564,7 @@ def distill(
         int, typer.Option(min=1, help="Evaluation episodes for each measure.")
     ] = 200,
     checkpoint: CheckpointOption = Checkpoint.best,
-    seed: Annotated[int, typer.Option(help="Seed of the evaluation episodes.")] = 10_000,
+    seed: Annotated[int, typer.Option(min=0, help="Seed of the evaluation episodes.")] = 10_000,
     output_format: FormatOption = OutputFormat.text,
 ) -> None:
     """Prune the learned program, make it crisp, and measure how often it agrees."""
@@ -591,7 +595,7 @@ def plot(
         Path, typer.Option("-o", "--output", help="Folder for the PNG files.")
     ] = Path("plots"),
     checkpoint: CheckpointOption = Checkpoint.best,
-    seed: Annotated[int, typer.Option(help="Seed of the world the heatmaps show.")] = 0,
+    seed: Annotated[int, typer.Option(min=0, help="Seed of the world the heatmaps show.")] = 0,
 ) -> None:
     """Learning curves (bands over seeds), option and termination heatmaps, shares, lengths."""
     from nudge_dsl.reports.plots import PlotError, plot_runs

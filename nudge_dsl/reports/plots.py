@@ -57,13 +57,16 @@ def read_metrics(directory: Path, label: str) -> RunMetrics:
     if not path.is_file():
         raise PlotError(f"{directory}: no metrics.csv (has the run done an update yet?)")
     with path.open(encoding="utf-8", newline="") as handle:
-        rows = list(csv.DictReader(handle))
+        rows = [row for row in csv.DictReader(handle) if None not in row.values()]
     if not rows:
-        raise PlotError(f"{path}: no rows yet")
-    columns = {
-        key: np.array([float(row[key]) if row[key] != "" else math.nan for row in rows])
-        for key in rows[0]
-    }
+        raise PlotError(f"{path}: no complete rows yet")
+    try:
+        columns = {
+            key: np.array([float(row[key]) if row[key] != "" else math.nan for row in rows])
+            for key in rows[0]
+        }
+    except ValueError as error:
+        raise PlotError(f"{path}: not a metrics file of `nudge train` ({error})") from None
     return RunMetrics(directory.name, label, columns)
 
 
@@ -92,7 +95,7 @@ def curve_bands(runs: list[RunMetrics], column: str = "success", window: int = 1
     bands = []
     for label in dict.fromkeys(run.label for run in runs):
         group = [run for run in runs if run.label == label]
-        steps = min((run.columns["steps"] for run in group), key=len)
+        steps = min((run.columns["steps"] for run in group), key=lambda s: s[-1])  # all have it
         curves = np.stack(
             [
                 np.interp(steps, run.columns["steps"], smooth(run.series(column), window))
@@ -215,7 +218,10 @@ def plot_runs(directories: list[Path], out: Path, checkpoint: str = "best", seed
     from nudge_dsl.training.session import open_run
 
     pyplot()  # fail before any work when matplotlib is missing
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise PlotError(f"cannot write plots into {out}: {error.strerror}") from None
     runs, written, skipped = [], [], []
     for directory in directories:
         session = open_run(directory, checkpoint)

@@ -61,13 +61,20 @@ def rule_graph(program: TypedProgram, weights: Sequence[float] | None = None) ->
     nodes: dict[str, Node] = {}
     edges: list[Edge] = []
     actions = {a.signature.name: a.action.value for a in program.program.of_kind(ast.ActionDecl)}
+    bindings = {  # a valuation bound by file shows the binding as written
+        v.signature.name: v.binding if ":" in v.binding else f"{v.binding}:{v.signature.name}"
+        for v in program.program.of_kind(ast.ValuationDecl)
+        if v.binding and v.binding.split(":")[0].endswith(".py")
+    }
     for name, predicate in program.predicates.items():
         label = f"{name}/{predicate.arity}"
         nodes[f"p_{name}"] = Node(f"p_{name}", label, predicate.kind)
         function = program.functions.get(name)
         if predicate.kind == "valuation" and function is not None:
-            module = function.__module__.rsplit(".", 1)[-1]
-            source = f"{module}.{function.__name__}"
+            source = (
+                bindings.get(name)
+                or f"{function.__module__.rsplit('.', 1)[-1]}.{function.__name__}"
+            )
             nodes.setdefault(f"s_{source}", Node(f"s_{source}", source, "source"))
             edges.append(Edge(f"s_{source}", f"p_{name}"))
         if predicate.kind == "action" and name in actions:

@@ -20,6 +20,8 @@ import torch
 from nudge_dsl.runtime.agent import Agent, sampler
 from nudge_dsl.runtime.hierarchy import Hierarchy
 
+from . import losses
+
 Z_95 = 1.96
 
 # (observations, meta inputs) of the deciding rows → the choice index of each row
@@ -107,7 +109,7 @@ def evaluate(
         deciding = needs & torch.as_tensor(live)
         inputs = agent.meta_inputs(obs)
         log_probs = agent.meta_log_probs(inputs)
-        entropies.append(-(log_probs.exp() * log_probs).sum(1)[deciding])
+        entropies.append(losses.entropy(log_probs)[deciding])
         if watch is not None and deciding.any():
             watch(obs[deciding], inputs[deciding], log_probs[deciding])
         if chooser is not None:

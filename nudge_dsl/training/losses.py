@@ -4,11 +4,18 @@ from __future__ import annotations
 
 import torch
 
+LOG_ZERO = -1e9  # stands for log 0, so p·log p is 0 with a finite gradient
+
+
+def entropy(log_probs: torch.Tensor) -> torch.Tensor:
+    """Per row, from (B, C) log-probabilities; a choice of probability 0 adds nothing."""
+    finite = log_probs.clamp_min(LOG_ZERO)
+    return -(finite.exp() * finite).sum(dim=1)
+
 
 def chosen(log_probs: torch.Tensor, index: torch.Tensor):
     """log π(index) and the entropy, per row, from (B, C) log-probabilities."""
-    entropy = -(log_probs.exp() * log_probs).sum(dim=1)
-    return log_probs.gather(1, index.unsqueeze(1)).squeeze(1), entropy
+    return log_probs.gather(1, index.unsqueeze(1)).squeeze(1), entropy(log_probs)
 
 
 def clipped(ratio: torch.Tensor, advantage: torch.Tensor, clip: float) -> torch.Tensor:

@@ -108,7 +108,12 @@ def build(
             raise
         raise SessionError(str(error)) from None
     keywords = environment_keywords(program, env_overrides)
-    env = make_vector_env(program, config.num_envs, keywords)
+    try:
+        env = make_vector_env(program, config.num_envs, keywords)
+    except (ValueError, TypeError) as error:
+        raise SessionError(
+            f"{rule_file}: environment `{program.environment.name}` refused {keywords}: {error}"
+        ) from None
     size = int(np.prod(env.single_observation_space.shape))
     torch.manual_seed(config.seed)  # before the agent, so its initial weights are seeded too
     try:
@@ -131,31 +136,73 @@ def create(rule_file: Path, config: TrainConfig, out: Path | None, env_overrides
             f"cannot create the run directory {directory}: {error.strerror}"
         ) from None
     shutil.copy(rule_file, directory / rule_file.name)
+    for companion in companion_files(session.program):  # so the run reads on its own
+        target = directory / companion
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(rule_file.parent / companion, target)
     environment = "".join(
         f"{key} = {configuration.toml_value(value)}\n"
         for key, value in session.env_keywords.items()
     )
     (directory / "config.toml").write_text(
-        configuration.to_toml(config) + "\n[environment]\n" + environment, encoding="utf-8"
+        configuration.to_toml(config)
+        + f"\n[run]\nrule_file = {configuration.toml_value(rule_file.name)}\n"
+        + "\n[environment]\n"
+        + environment,
+        encoding="utf-8",
     )
     session.trainer.start(config.seed)
     return session
 
 
+def companion_files(program: TypedProgram) -> list[Path]:
+    """The Python files a rule file binds by relative path (valuations, an env class)."""
+    from nudge_dsl.bindings import parse_binding
+
+    texts = [d.binding for d in program.program.of_kind(ast.ValuationDecl) if d.binding]
+    texts += [d.name for d in program.program.of_kind(ast.EnvDecl) if d.is_reference]
+    files = []
+    for text in texts:
+        binding = parse_binding(text, "", None)
+        path = Path(binding.module) if binding and binding.is_file else None
+        if path and not path.is_absolute() and ".." not in path.parts and path not in files:
+            files.append(path)
+    return files
+
+
 def _read_run(directory: Path) -> tuple[Path, TrainConfig, dict]:
     """The rule file, resolved config and environment keywords a run directory keeps."""
-    rule_files = sorted(directory.glob("*.pl"))
-    config_path = directory / "config.toml"
-    if not rule_files or not config_path.is_file():
-        raise SessionError(f"{directory} is not a run directory (no rule file or config.toml)")
     import tomllib
 
-    data = tomllib.loads(config_path.read_text(encoding="utf-8"))
+    config_path = directory / "config.toml"
+    rule_files = sorted(directory.glob("*.pl"))
+    if not rule_files or not config_path.is_file():
+        raise SessionError(f"{directory} is not a run directory (no rule file or config.toml)")
+    try:
+        data = tomllib.loads(config_path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as error:
+        raise SessionError(f"{config_path}: not valid TOML ({error})") from None
+    named = data.pop("run", {}).get("rule_file")
+    if named is not None:
+        rule_file = directory / named
+        if not rule_file.is_file():
+            raise SessionError(f"{config_path} names the rule file {named}, which is missing")
+    elif len(rule_files) > 1:
+        names = ", ".join(p.name for p in rule_files)
+        raise SessionError(
+            f"{directory}: several rule files ({names}) and config.toml names none; "
+            "move the extra ones out"
+        )
+    else:
+        rule_file = rule_files[0]
     env_keywords = {
         k: tuple(v) if isinstance(v, list) else v for k, v in data.pop("environment", {}).items()
     }
-    config = configuration._apply(TrainConfig(), configuration._flatten(data), str(config_path))
-    return rule_files[0], config, env_keywords
+    try:
+        config = configuration._apply(TrainConfig(), configuration._flatten(data), str(config_path))
+    except configuration.ConfigError as error:
+        raise SessionError(str(error)) from None
+    return rule_file, config, env_keywords
 
 
 def resume(directory: Path, total_steps: int | None = None) -> Session:
@@ -276,9 +323,11 @@ def load_checkpoint(session: Session, path: Path, agent_only: bool = False) -> N
         trainer.agent.load_state_dict(state["agent"])
         trainer.optimizer.load_state_dict(state["optimizer"])
     except (RuntimeError, ValueError, KeyError) as error:
-        first_line = str(error).splitlines()[0]
+        lines = [line.strip() for line in str(error).splitlines() if line.strip()]
+        detail = lines[1] if len(lines) > 1 else lines[0] if lines else type(error).__name__
         raise SessionError(
-            f"{path} does not match the agent of {session.rule_file.name}: {first_line}"
+            f"{path} does not match the agent of {session.rule_file.name} ({detail}); "
+            "was the rule file edited after training?"
         ) from None
     if agent_only:
         trainer.steps = int(state["progress"]["steps"])
@@ -314,7 +363,7 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
     rows: list[dict] = []
     metrics_path = session.directory / "metrics.csv"
     writer_state: dict = {}
-    board = tensorboard_writer(session.directory)
+    board = tensorboard_writer(session.directory, session.trainer.steps)
 
     def record(row: dict) -> None:
         rows.append(row)
@@ -353,13 +402,14 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
     return rows
 
 
-def tensorboard_writer(directory: Path):
-    """A TensorBoard writer into RUN/tensorboard when `tensorboard` is installed, else None."""
+def tensorboard_writer(directory: Path, steps: int = 0):
+    """A TensorBoard writer into RUN/tensorboard when `tensorboard` is installed, else None;
+    on resume, points logged after the checkpoint (at `steps`) are purged, as in metrics.csv."""
     try:
         from torch.utils.tensorboard import SummaryWriter
     except ImportError:  # optional: metrics.csv always has the same numbers
         return None
-    return SummaryWriter(str(directory / "tensorboard"))
+    return SummaryWriter(str(directory / "tensorboard"), purge_step=steps + 1 if steps else None)
 
 
 def learned_rules(session: Session, min_weight: float | None = None, as_json=False):
