@@ -111,3 +111,12 @@ def test_two_level_hierarchy_trains(tmp_path: Path) -> None:
     resumed = sessions.resume(run.directory, total_steps=3072)
     assert torch.equal(resumed.trainer.hierarchy.option, run.trainer.hierarchy.option)
     assert len(sessions.train(resumed)) == 2
+
+
+def test_pretraining_an_option_over_options_is_refused() -> None:
+    from typer.testing import CliRunner
+
+    from nudge_dsl.cli.app import app
+
+    result = CliRunner().invoke(app, ["pretrain", str(TWO_LEVELS), "--option", "change_floor"])
+    assert result.exit_code == 1 and "chooses among options" in result.output
