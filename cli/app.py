@@ -277,7 +277,7 @@ def train(
                 device=device,
                 meta=meta.value if meta else None,
             )
-            run = sessions.create(file, chosen, out)
+            run = sessions.create(file, chosen, out, configuration.environment_table(config))
         typer.echo(f"run directory: {run.directory}")
         with _progress(run) as show:
             sessions.train(run, show)

@@ -197,3 +197,17 @@ def test_tensorboard_gets_the_metrics_when_installed(tmp_path: Path) -> None:
     entropy = events.Scalars("meta_entropy")  # defined every update (return needs an episode)
     assert [e.step for e in entropy] == [r["steps"] for r in rows]
     assert "share_to_target" in events.Tags()["scalars"]
+
+
+def test_a_run_config_trains_again_with_its_settings(tmp_path: Path) -> None:
+    first = make(META, tmp_path / "a", gamma=0.8)
+    sessions.train(first)
+    config_file = first.directory / "config.toml"
+    config_file.write_text(config_file.read_text().replace("n_floors = 4", "n_floors = 2"))
+    result = runner.invoke(
+        app, ["train", str(META), "--config", str(config_file), "--out", str(tmp_path / "b")]
+    )
+    assert result.exit_code == 0, result.output
+    (again,) = (tmp_path / "b").iterdir()
+    text = (again / "config.toml").read_text()
+    assert "gamma = 0.8" in text and "n_floors = 2" in text

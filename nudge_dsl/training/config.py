@@ -78,9 +78,23 @@ def load(path: Path | None, overrides: dict[str, str] | None = None, **direct) -
             data = tomllib.loads(path.read_text(encoding="utf-8"))
         except (OSError, tomllib.TOMLDecodeError) as error:
             raise ConfigError(f"{path}: {error}") from None
+        data.pop("run", None)  # a run directory's own record, not a setting
+        data.pop("environment", None)  # read by `environment_table`
         config = _apply(config, _flatten(data), str(path))
     config = _apply(config, dict(overrides or {}), "--set")
     return _apply(config, {k: v for k, v in direct.items() if v is not None}, "the command line")
+
+
+def environment_table(path: Path | None) -> dict:
+    """A config file's `[environment]` table: keywords that override the rule file's `env`."""
+    if path is None:
+        return {}
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, tomllib.TOMLDecodeError) as error:
+        raise ConfigError(f"{path}: {error}") from None
+    table = data.get("environment", {})
+    return {k: tuple(v) if isinstance(v, list) else v for k, v in table.items()}
 
 
 def _flatten(data: dict, prefix: str = "") -> dict:
