@@ -3,7 +3,8 @@
 The logic policy's probability of a choice is its head value, summed over the head's
 ground atoms, plus a floor ε = γ·ln 2 (the value NSFR gives every head at
 initialisation), normalised over the choices: p(c) = (v_c + ε) / Σ (v + ε). The floor
-keeps every choice possible, as NUDGE's policy does, even when no rule fires.
+keeps every choice with a head possible, as NUDGE's policy does, even when no rule fires;
+a choice no head maps to has probability 0 (log-probability −inf).
 """
 
 from __future__ import annotations
