@@ -119,3 +119,15 @@ def test_nudge_graph_tree_and_text_files(tmp_path: Path) -> None:
         app, ["graph", str(ROOT / "rules" / "meetingroom.pl"), "-o", str(tmp_path / "g.gif")]
     )
     assert bad.exit_code == 1 and ".gif" in bad.output
+
+
+def test_options_over_options_are_edges_of_the_graph() -> None:
+    graph = graph_of("meetingroom_two_levels.pl")
+    chooses = {(e.source, e.target) for e in graph.edges if e.label == "chooses"}
+    assert chooses == {
+        ("p_change_floor", "p_to_elevator"),
+        ("p_change_floor", "p_switch_floor"),
+        ("p_reach_target", "p_to_target"),
+    }
+    assert "chooses among to_elevator/1, switch_floor/1" in graphs.tree_text(graph)
+    assert "p_change_floor -- chooses --> p_to_elevator" in graphs.to_mermaid(graph)

@@ -81,6 +81,10 @@ def rule_graph(program: TypedProgram, weights: Sequence[float] | None = None) ->
             target = f"a_{actions[name]}"
             nodes.setdefault(target, Node(target, actions[name], "env_action"))
             edges.append(Edge(f"p_{name}", target))
+    options = {o.signature.name: o for o in program.program.of_kind(ast.OptionDecl)}
+    for name, decl in options.items():  # the hierarchy: an option over options
+        for child in (c.value for c in decl.choices if c.value in options):
+            edges.append(Edge(f"p_{name}", f"p_{child}", "chooses"))
     texts = []
     for rule in program.rules:
         rule_id = f"r{rule.index + 1}"
@@ -178,9 +182,15 @@ def to_tree(graph: RuleGraph) -> Tree:
     for edge in graph.edges:
         into.setdefault(edge.target, []).append(edge)
     texts = dict(zip((n.id for n in graph.nodes if n.kind == "rule"), graph.rule_text, strict=True))
+    chooses: dict[str, list[str]] = {}
+    for edge in graph.edges:
+        if edge.label == "chooses":
+            chooses.setdefault(edge.source, []).append(graph.node(edge.target).label)
     for head in (n for n in graph.nodes if n.kind in ("option", "action", "derived")):
         branch = tree.add(f"[bold]{head.label}[/] ({head.kind})")
-        for edge in into.get(head.id, []):
+        if head.id in chooses:
+            branch.add(f"chooses among {', '.join(chooses[head.id])}")
+        for edge in (e for e in into.get(head.id, []) if e.label != "chooses"):
             weight = f"{edge.label} :: " if edge.label else ""
             rule = branch.add(f"{graph.node(edge.source).label}  {weight}{texts[edge.source]}")
             for body in into.get(edge.source, []):
