@@ -120,3 +120,38 @@ def test_pretraining_an_option_over_options_is_refused() -> None:
 
     result = CliRunner().invoke(app, ["pretrain", str(TWO_LEVELS), "--option", "change_floor"])
     assert result.exit_code == 1 and "chooses among options" in result.output
+
+
+def test_an_option_checkpoint_loads_into_a_wider_bank(tmp_path: Path) -> None:
+    from nudge_dsl.runtime.agent import save_option
+
+    narrow = tmp_path / "narrow.pl"
+    narrow.write_text(
+        HEADER + options(a="north, south, east, west") + "a(X) :- on_target_floor(X).\n"
+    )
+    program = lower_file(str(narrow))
+    source = Agent(describe(program, "logic", 58), program, CompileOptions())
+    save_option(source, 0, tmp_path / "a.pt")
+    wide = tmp_path / "wide.pl"
+    wide.write_text(
+        HEADER
+        + ':- option a(agent) over [north, south, east, west] with checkpoint = "a.pt".\n'
+        + options(b=MOVES)
+        + RULES
+    )
+    program = lower_file(str(wide))
+    target = Agent(describe(program, "logic", 58), program, CompileOptions())
+    loaded, saved = target.option_state(0), source.option_state(0)
+    assert saved["actor.2"].shape == (16, 4) and target.nets.weights[2].shape[-1] == 6
+    for key, tensor in saved.items():
+        assert torch.equal(loaded[key], tensor), key
+
+
+def test_resuming_an_environment_without_state_starts_every_level_afresh(tmp_path: Path) -> None:
+    config = load(None, None, total_steps=2048, num_envs=8, checkpoint_every=1)
+    run = sessions.create(ROOT / "rules" / "fourrooms.pl", config, tmp_path)
+    sessions.train(run)
+    resumed = sessions.resume(run.directory, total_steps=3072)
+    trainer = resumed.trainer
+    assert trainer.hierarchy.needs.all() and not trainer.resetting.any()
+    assert not trainer.episode_length.any() and not trainer.arc_length.any()

@@ -189,24 +189,27 @@ def plot_grid(
 
 
 def plot_option_series(
-    run: RunMetrics, names: list[str], prefix: str, title: str, path: Path
+    run: RunMetrics, levels: list[list[str]], prefix: str, title: str, path: Path
 ) -> Path:
-    """Activity shares (stacked) or execution lengths (lines) of each option over training."""
+    """Activity shares (stacked, one panel per level: each adds up to 1) or execution
+    lengths (lines) of each option over training."""
     plt = pyplot()
-    figure, axis = plt.subplots(figsize=(8, 3.5))
     steps = run.columns["steps"]
-    series = [smooth(run.series(f"{prefix}{name}"), 10) for name in names]
-    if prefix == "share_":
-        axis.stackplot(steps, np.nan_to_num(np.stack(series)), labels=names, alpha=0.8)
-        axis.set_ylim(0, 1)
-    else:
-        for name, values in zip(names, series, strict=True):
-            axis.plot(steps, values, label=name)
-        axis.set_yscale("log")
-    axis.set_xlabel("environment steps")
-    axis.set_title(f"{title}: {run.name}", fontsize=9)
-    axis.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    axis.grid(alpha=0.3)
+    groups = levels if prefix == "share_" else [[name for names in levels for name in names]]
+    figure, axes = plt.subplots(len(groups), 1, figsize=(8, 3.5 * len(groups)), squeeze=False)
+    for axis, names in zip(axes[:, 0], groups, strict=True):
+        series = [smooth(run.series(f"{prefix}{name}"), 10) for name in names]
+        if prefix == "share_":
+            axis.stackplot(steps, np.nan_to_num(np.stack(series)), labels=names, alpha=0.8)
+            axis.set_ylim(0, 1)
+        else:
+            for name, values in zip(names, series, strict=True):
+                axis.plot(steps, values, label=name)
+            axis.set_yscale("log")
+        axis.set_xlabel("environment steps")
+        axis.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        axis.grid(alpha=0.3)
+    axes[0, 0].set_title(f"{title}: {run.name}", fontsize=9)
     figure.tight_layout()
     figure.savefig(path, dpi=110)
     plt.close(figure)
@@ -229,21 +232,16 @@ def plot_runs(directories: list[Path], out: Path, checkpoint: str = "best", seed
         runs.append(metrics)
         agent, name = session.trainer.agent, directory.name
         options = [o.name for o in agent.spec.options]
+        levels = [
+            [o.name for o in agent.spec.options if o.level == level]
+            for level in range(agent.spec.depth)
+        ]
         if options:
-            written.append(
-                plot_option_series(
-                    metrics, options, "share_", "activity share", out / f"{name}-shares.png"
-                )
-            )
-            written.append(
-                plot_option_series(
-                    metrics,
-                    options,
-                    "length_",
-                    "mean execution length (steps)",
-                    out / f"{name}-lengths.png",
-                )
-            )
+            shares = out / f"{name}-shares.png"
+            written.append(plot_option_series(metrics, levels, "share_", "activity share", shares))
+            lengths = out / f"{name}-lengths.png"
+            title = "mean execution length (steps)"
+            written.append(plot_option_series(metrics, levels, "length_", title, lengths))
         make_probe = session.program.environment.probe
         if make_probe is None:
             env = session.program.environment.name

@@ -256,11 +256,18 @@ class Agent(nn.Module):
 
     # --- option checkpoints -----------------------------------------------------------
 
+    def _output_slices(self) -> set[int]:
+        """Positions in `slices_of` of the output layer's weight and bias (the padded ones)."""
+        layers = len(self.nets.weights)
+        return {layers - 1, 2 * layers - 1}
+
     def option_state(self, index: int) -> dict[str, torch.Tensor]:
-        state = {}
+        """One option's weights, its own width only, so it loads into any bank."""
+        state, width = {}, len(self.spec.options[index].choices)
         for part in OPTION_PARTS:
             for i, tensor in enumerate(self.nets.slices_of(self.net_index(part, index))):
-                state[f"{part}.{i}"] = tensor.detach().clone()
+                kept = tensor[..., :width] if i in self._output_slices() else tensor
+                state[f"{part}.{i}"] = kept.detach().clone()
         state["obs_norm.mean"] = self.obs_norm.mean.clone()
         state["obs_norm.var"] = self.obs_norm.var.clone()
         return state
@@ -275,17 +282,30 @@ class Agent(nn.Module):
             raise AgentError(
                 f"option `{option}`: {path} is not a readable checkpoint ({error})"
             ) from None
+        width = len(self.spec.options[index].choices)
         for part in OPTION_PARTS:
             for i, parameter in enumerate(self.nets.slices_of(self.net_index(part, index))):
                 tensor = state.get(f"{part}.{i}")
-                if tensor is None or tensor.shape != parameter.shape:
+                padded = i in self._output_slices()  # the bank may be wider than the option
+                fits = tensor is not None and (
+                    tensor.shape[:-1] == parameter.shape[:-1] and tensor.shape[-1] >= width
+                    if padded
+                    else tensor.shape == parameter.shape
+                )
+                if not fits:
+                    expected = (*parameter.shape[:-1], width) if padded else parameter.shape
                     raise AgentError(
                         f"option `{option}`: {path} does not match the option's shape "
-                        f"(`{part}.{i}`: expected {tuple(parameter.shape)}, found "
+                        f"(`{part}.{i}`: expected {tuple(expected)}, found "
                         f"{None if tensor is None else tuple(tensor.shape)})"
                     )
                 with torch.no_grad():
-                    parameter.copy_(tensor)
+                    if padded:
+                        parameter.zero_()
+                        columns = min(tensor.shape[-1], parameter.shape[-1])
+                        parameter[..., :columns] = tensor[..., :columns]
+                    else:
+                        parameter.copy_(tensor)
         if "obs_norm.mean" in state and state["obs_norm.mean"].shape == self.obs_norm.mean.shape:
             self.obs_norm.mean.copy_(state["obs_norm.mean"])
             self.obs_norm.var.copy_(state["obs_norm.var"])

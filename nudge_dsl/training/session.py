@@ -350,8 +350,16 @@ def load_checkpoint(session: Session, path: Path, agent_only: bool = False) -> N
     env = trainer.env.unwrapped if hasattr(trainer.env, "unwrapped") else trainer.env
     if state["env"] and hasattr(env, "load_state_dict"):
         env.load_state_dict(state["env"])
-    else:  # an environment without saved state starts fresh episodes
+    else:  # an environment without saved state starts fresh episodes, and so does the agent
         trainer.start(session.config.seed + trainer.update)
+        trainer.resetting.zero_()
+        trainer.needs_decision.fill_(True)
+        if trainer.hierarchy is not None:
+            trainer.hierarchy.needs.fill_(True)
+        trainer.discounted.zero_()
+        trainer.episode_return[:] = 0
+        trainer.episode_length[:] = 0
+        trainer.arc_length[:] = 0
     torch.set_rng_state(state["torch_rng"])
 
 
