@@ -53,6 +53,11 @@ def segment_softor(values: torch.Tensor, segment: torch.Tensor, count: int, gamm
     return peak + gamma * torch.log(total)
 
 
+def _gathered(values: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
+    """values[:, index] for a 2-D index, through index_select (its backward is cheaper)."""
+    return values.index_select(1, index.view(-1)).view(values.shape[0], *index.shape)
+
+
 class _Layer(nn.Module):
     def __init__(self, buffers: LayerBuffers) -> None:
         super().__init__()
@@ -171,13 +176,14 @@ class TensorProgram(nn.Module):
 
     def _apply_layer(self, layer: _Layer, values: torch.Tensor, weights: torch.Tensor):
         extended = torch.cat([values, 1 - values], dim=1) if layer.uses_negation else values
-        rows = extended[:, layer.row_atoms].prod(dim=-1)
+        rows = _gathered(extended, layer.row_atoms).prod(dim=-1)
         if layer.single_row_groups:
             groups = rows
         else:
             groups = segment_softor(rows, layer.row_group, layer.groups, self.gamma).clamp(max=1)
         groups = torch.cat([groups, torch.ones_like(groups[:, :1])], dim=1)
-        instances = groups[:, layer.instance_groups].prod(dim=-1) * weights[layer.instance_rule]
+        instances = _gathered(groups, layer.instance_groups).prod(dim=-1)
+        instances = instances * weights[layer.instance_rule]
         heads = segment_softor(instances, layer.instance_slot, len(layer.head_atoms), self.gamma)
         return values.index_copy(1, layer.head_atoms, heads.clamp(max=1))
 
