@@ -6,7 +6,6 @@ import pytest
 import torch
 
 from nudge_dsl.training.advantages import inner_option_targets, option_advantages, smdp_targets
-from nudge_dsl.training.losses import clipped, terminator_loss
 
 
 def column(*values, dtype=torch.float32):
@@ -67,13 +66,6 @@ def test_gaeo_uses_the_value_upon_arrival(lam, expected) -> None:
         lam=lam,
     )
     assert advantage.squeeze(1).tolist() == expected  # U0 = 0.75·1 + 0.25·2 = 1.25
-
-
-def test_clipped_surrogate_and_terminator_loss() -> None:
-    ratio, advantage = torch.tensor([0.5, 1.5]), torch.tensor([1.0, 1.0])
-    assert clipped(ratio, advantage, 0.2).tolist() == pytest.approx([0.5, 1.2])
-    loss = terminator_loss(torch.tensor([0.6]), torch.tensor([0.5]), torch.tensor([0.1]), -0.2, 0.2)
-    assert float(loss) == pytest.approx(-0.12)  # ratio 1.2, −(A + ξ) = 0.1
 
 
 def inner(

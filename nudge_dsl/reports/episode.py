@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import torch
 
 from nudge_dsl.compiler.explain import AtomExplanation, explain
-from nudge_dsl.runtime.agent import sampler
+from nudge_dsl.runtime.agent import sample
 from nudge_dsl.runtime.hierarchy import Hierarchy
 from nudge_dsl.runtime.policies import LogicPolicy
 from nudge_dsl.training.session import Session, make_env
@@ -48,7 +48,7 @@ def episode(session: Session, seed: int, explain_decisions: bool = False) -> Ite
         if needs:
             inputs = agent.meta_inputs(batch)
             log_probs = agent.meta_log_probs(inputs)
-            choice = int(sampler(log_probs).sample())
+            choice = int(sample(log_probs))
             probabilities = tuple(zip(names, log_probs.exp()[0].tolist(), strict=True))
             if explain_decisions and isinstance(agent.meta, LogicPolicy):
                 explanations = _explain(agent.meta, inputs)

@@ -9,7 +9,6 @@ from pathlib import Path
 
 import torch
 from torch import nn
-from torch.distributions import Categorical
 
 from nudge_dsl import ast
 from nudge_dsl.compiler import CompileOptions, TensorProgram, TypedProgram
@@ -21,9 +20,12 @@ OPTION_PARTS = ("actor", "critic", "terminator")
 MASKED_LOGIT = -1e9  # finite, so p·log p stays 0 for a padded choice
 
 
-def sampler(logits: torch.Tensor) -> Categorical:
-    """A categorical for sampling; logits come normalised, so skip torch's checks."""
-    return Categorical(logits=logits, validate_args=False)
+def sample(log_probs: torch.Tensor) -> torch.Tensor:
+    """One draw per row from (B, C) log-probabilities, by inverting the cumulative sum;
+    a choice of probability 0 is never drawn (the search skips flat steps)."""
+    cumulative = log_probs.exp().cumsum(dim=1)
+    uniform = torch.rand(len(cumulative), 1, dtype=cumulative.dtype) * cumulative[:, -1:]
+    return torch.searchsorted(cumulative, uniform, right=True).squeeze(1)
 
 
 class AgentError(ValueError):
@@ -239,9 +241,6 @@ class Agent(nn.Module):
             return self.meta.log_probs(inputs)  # the logic reads raw observations
         return self.meta.log_probs(self.obs_norm(inputs))
 
-    def meta_distribution(self, obs: torch.Tensor) -> Categorical:
-        return sampler(self.meta_log_probs(self.meta_inputs(obs)))
-
     def meta_value(self, features: torch.Tensor) -> torch.Tensor:
         return self.meta_critic(features).squeeze(-1)
 
@@ -249,10 +248,23 @@ class Agent(nn.Module):
         """Every option on every observation: logits (B, K, A), values (B, K), β (B, K)."""
         out = self.nets(features)
         k = len(self.spec.options)
-        logits = out[:, :k]
+        return self._masked(out[:, :k]), out[:, k : 2 * k, 0], torch.sigmoid(out[:, 2 * k :, 0])
+
+    def option_policies(self, features: torch.Tensor):
+        """Actors and critics only: logits (B, K, A), values (B, K)."""
+        k = len(self.spec.options)
+        out = self.nets(features, slice(0, 2 * k))
+        return self._masked(out[:, :k]), out[:, k:, 0]
+
+    def option_terminations(self, features: torch.Tensor) -> torch.Tensor:
+        """Terminators only: β (B, K)."""
+        k = len(self.spec.options)
+        return torch.sigmoid(self.nets(features, slice(2 * k, 3 * k))[:, :, 0])
+
+    def _masked(self, logits: torch.Tensor) -> torch.Tensor:
         if self.masked:  # options with fewer choices than the widest: padding never chosen
             logits = logits.masked_fill(~self.choice_mask, MASKED_LOGIT)
-        return logits, out[:, k : 2 * k, 0], torch.sigmoid(out[:, 2 * k :, 0])
+        return logits
 
     # --- option checkpoints -----------------------------------------------------------
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import torch
 
-from .agent import Agent, sampler
+from .agent import Agent, sample
 
 
 @dataclass(frozen=True)
@@ -50,7 +50,7 @@ class Hierarchy:
         log_prob = torch.zeros(option.shape, dtype=logits.dtype)
         for level in range(self.depth):
             log_probs = torch.log_softmax(logits[self.rows, option[:, level]], dim=1)
-            pick = log_probs.argmax(dim=1) if greedy else sampler(log_probs).sample()
+            pick = log_probs.argmax(dim=1) if greedy else sample(log_probs)
             if level + 1 < self.depth:  # an option over options picks when its child stopped
                 decided[:, level] = self.needs[:, level + 1]
                 child = self.agent.option_actions[option[:, level], pick]

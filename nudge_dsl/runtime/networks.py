@@ -22,7 +22,8 @@ class OptionMLPs(nn.Module):
     """K MLPs of one shape evaluated together: (B, inputs) → (B, K, outputs).
 
     Each layer is one (K, in, out) parameter, so all options run as one batched matrix
-    product per layer; an option is frozen by masking its slice of the gradient.
+    product per layer (the input broadcast to every net, with no copies or transposes);
+    an option is frozen by masking its slice of the gradient.
     """
 
     def __init__(self, count: int, inputs: int, hidden: tuple[int, ...], outputs: int) -> None:
@@ -50,14 +51,14 @@ class OptionMLPs(nn.Module):
         """Views of one option's weights then biases, layer by layer."""
         return [w[option] for w in self.weights] + [b[option] for b in self.biases]
 
-    def forward(self, x: torch.Tensor) -> torch.Tensor:
-        (first, *weights), (first_bias, *biases) = list(self.weights), list(self.biases)
-        count, inputs, width = first.shape  # (K, in, out): one GEMM covers every first layer
-        out = (x @ first.permute(1, 0, 2).reshape(inputs, count * width)).view(-1, count, width)
-        out = (out + first_bias).transpose(0, 1)  # (K, B, width)
-        for weight, bias in zip(weights, biases, strict=True):
-            out = torch.baddbmm(bias[:, None, :], torch.tanh(out), weight)
-        return out.transpose(0, 1)  # (B, K, out)
+    def forward(self, x: torch.Tensor, nets: slice = slice(None)) -> torch.Tensor:
+        """(B, inputs) → (B, K', outputs) for the nets in `nets` (all by default)."""
+        weights = [weight[nets] for weight in self.weights]
+        biases = [bias[nets] for bias in self.biases]
+        out = x.expand(len(weights[0]), *x.shape)  # (K', B, inputs): a view, not a copy
+        for layer, (weight, bias) in enumerate(zip(weights, biases, strict=True)):
+            out = torch.baddbmm(bias.unsqueeze(1), torch.tanh(out) if layer else out, weight)
+        return out.transpose(0, 1)
 
 
 class RunningNorm(nn.Module):

@@ -32,6 +32,12 @@ class LogicPolicy(nn.Module):
         self.register_buffer("columns", torch.tensor(columns, dtype=torch.long), False)
         self.register_buffer("atom_head", torch.tensor(owner, dtype=torch.long), False)
         self.register_buffer("head_target", torch.tensor(targets, dtype=torch.long), False)
+        # the floor of every head that maps to a choice, summed per choice
+        floors = torch.zeros(choices).index_add(
+            0, self.head_target, torch.full((len(heads),), self.floor)
+        )
+        self.register_buffer("choice_floor", floors, False)
+        self.register_buffer("column_choice", self.head_target[self.atom_head], False)
 
     def inputs(self, obs: torch.Tensor) -> torch.Tensor:
         """V0, the valuation atoms: fixed functions of the observation, so rollouts keep them."""
@@ -45,8 +51,9 @@ class LogicPolicy(nn.Module):
 
     def log_probs(self, initial: torch.Tensor) -> torch.Tensor:
         """(B, choices) log-probabilities from V0 (see `inputs`)."""
-        heads = self.head_values(initial) + self.floor
-        mass = heads.new_zeros(heads.shape[0], self.choices).index_add(1, self.head_target, heads)
+        values = self.program.reason(initial).index_select(1, self.columns)
+        mass = self.choice_floor.to(values.dtype).expand(len(values), -1)
+        mass = mass.index_add(1, self.column_choice, values)  # Σ over each choice's heads
         return mass.log() - mass.sum(dim=1, keepdim=True).log()
 
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import torch
 
-from nudge_dsl.runtime.agent import Agent, sampler
+from nudge_dsl.runtime.agent import Agent, sample
 from nudge_dsl.runtime.hierarchy import Hierarchy
 
 from . import losses
@@ -117,7 +117,7 @@ def evaluate(
             if deciding.any():
                 picked[deciding] = chooser(obs[deciding], inputs[deciding])
         else:
-            picked = log_probs.argmax(dim=1) if greedy else sampler(log_probs).sample()
+            picked = log_probs.argmax(dim=1) if greedy else sample(log_probs)
         choice = torch.where(needs, picked, choice)
         if k:
             logits, _, _ = agent.option_outputs(agent.features(obs))

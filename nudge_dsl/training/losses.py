@@ -1,10 +1,25 @@
-"""The PPO losses of option-PPO (thesis Definition 3.2.3, Algorithms 2 and 3)."""
+"""The PPO losses of option-PPO (thesis Definition 3.2.3, Algorithms 2 and 3).
+
+`actor_critic_loss` and `terminator_loss` are each one autograd node with the gradient
+written out: a minibatch is a few hundred rows, so a loss costs what its operations
+cost to record and replay, not arithmetic. tests/test_training_losses.py checks their
+values and gradients against the plain formulas below (`clipped`, `entropy`, ...).
+"""
 
 from __future__ import annotations
 
 import torch
 
 LOG_ZERO = -1e9  # stands for log 0, so p·log p is 0 with a finite gradient
+EDGE = 1e-6  # β is kept in [EDGE, 1 − EDGE] for ratios and entropies
+
+
+# --- the formulas ---------------------------------------------------------------------
+
+
+def clipped(ratio: torch.Tensor, advantage: torch.Tensor, clip: float) -> torch.Tensor:
+    """PPO(x, y) = min(x·y, clip(x, 1 − ε, 1 + ε)·y), per sample."""
+    return torch.minimum(ratio * advantage, ratio.clamp(1 - clip, 1 + clip) * advantage)
 
 
 def entropy(log_probs: torch.Tensor) -> torch.Tensor:
@@ -13,31 +28,93 @@ def entropy(log_probs: torch.Tensor) -> torch.Tensor:
     return -(finite.exp() * finite).sum(dim=1)
 
 
-def chosen(log_probs: torch.Tensor, index: torch.Tensor):
-    """log π(index) and the entropy, per row, from (B, C) log-probabilities."""
-    return log_probs.gather(1, index.unsqueeze(1)).squeeze(1), entropy(log_probs)
-
-
-def clipped(ratio: torch.Tensor, advantage: torch.Tensor, clip: float) -> torch.Tensor:
-    """PPO(x, y) = min(x·y, clip(x, 1 − ε, 1 + ε)·y), per sample."""
-    return torch.minimum(ratio * advantage, ratio.clamp(1 - clip, 1 + clip) * advantage)
-
-
-def policy_loss(new_logp, old_logp, advantage, clip: float) -> torch.Tensor:
-    return -clipped(torch.exp(new_logp - old_logp), advantage, clip).mean()
-
-
-def terminator_loss(beta, old_beta, continuation_advantage, regularizer: float, clip: float):
-    """−PPO(β/β_old, −(A + ξ)): terminate more where continuing is worse than the meta's
-    value (A = V_ω − V_meta < −ξ); ξ > 0 lengthens options."""
-    ratio = beta / old_beta.clamp_min(1e-6)
-    return -clipped(ratio, -(continuation_advantage + regularizer), clip).mean()
-
-
 def bernoulli_entropy(p: torch.Tensor) -> torch.Tensor:
-    p = p.clamp(1e-6, 1 - 1e-6)
-    return -(p * torch.log(p) + (1 - p) * torch.log(1 - p))
+    p = p.clamp(EDGE, 1 - EDGE)
+    return -(p * torch.log(p) + (1 - p) * torch.log1p(-p))
 
 
 def normalized(x: torch.Tensor) -> torch.Tensor:
     return (x - x.mean()) / (x.std(unbiased=False) + 1e-8) if x.numel() > 1 else x
+
+
+# --- the losses, one node each --------------------------------------------------------
+
+
+class _ActorCritic(torch.autograd.Function):
+    @staticmethod
+    def forward(ctx, log_probs, value, choice, old_logp, advantage, target, coefficients):
+        clip, value_weight, entropy_weight = coefficients
+        rows = len(log_probs)
+        ratio = torch.exp(log_probs.gather(1, choice[:, None]).squeeze(1) - old_logp)
+        surrogate = clipped(ratio, advantage, clip)
+        finite = log_probs.clamp_min(LOG_ZERO)
+        p = finite.exp()
+        error = value - target
+        # d/dlogπ(choice) of PPO is A·ratio where the unclipped term is the smaller one
+        policy_slope = advantage * ratio * (ratio * advantage <= surrogate)
+        slope = p * (finite + 1) * (log_probs >= LOG_ZERO) * (entropy_weight / rows)
+        slope.scatter_add_(1, choice[:, None], (policy_slope * (-1 / rows))[:, None])
+        ctx.save_for_backward(slope, error * (2 * value_weight / rows))
+        return (
+            -surrogate.sum()
+            + value_weight * error.square().sum()
+            + entropy_weight * (p * finite).sum()
+        ) / rows
+
+    @staticmethod
+    def backward(ctx, grad):
+        log_probs_slope, value_slope = ctx.saved_tensors
+        return grad * log_probs_slope, grad * value_slope, None, None, None, None, None
+
+
+def actor_critic_loss(
+    log_probs: torch.Tensor,  # (B, C) of the current policy
+    value: torch.Tensor,  # (B,) of the current critic
+    choice: torch.Tensor,  # (B,) what was chosen
+    old_logp: torch.Tensor,  # (B,) its log-probability when it was chosen
+    advantage: torch.Tensor,
+    target: torch.Tensor,  # the critic's target
+    clip: float,
+    value_weight: float,
+    entropy_weight: float,
+) -> torch.Tensor:
+    """mean(−PPO(π/π_old, A) + c_v·(V − target)² − c_e·H(π))."""
+    coefficients = (clip, value_weight, entropy_weight)
+    return _ActorCritic.apply(log_probs, value, choice, old_logp, advantage, target, coefficients)
+
+
+class _Terminator(torch.autograd.Function):
+    @staticmethod
+    def forward(ctx, beta, old_beta, advantage, coefficients):
+        clip, entropy_weight = coefficients
+        rows = len(beta)
+        scale = 1 / old_beta.clamp_min(EDGE)
+        ratio = beta * scale
+        surrogate = clipped(ratio, advantage, clip)
+        p = beta.clamp(EDGE, 1 - EDGE)
+        log_p, log_not = p.log(), torch.log1p(-p)
+        inside = (beta >= EDGE) & (beta <= 1 - EDGE)
+        policy_slope = advantage * scale * (ratio * advantage <= surrogate)
+        entropy_slope = (log_not - log_p) * inside  # dH/dβ
+        ctx.save_for_backward((policy_slope + entropy_weight * entropy_slope) * (-1 / rows))
+        entropy_sum = -(p * log_p + (1 - p) * log_not).sum()
+        return -(surrogate.sum() + entropy_weight * entropy_sum) / rows
+
+    @staticmethod
+    def backward(ctx, grad):
+        (slope,) = ctx.saved_tensors
+        return grad * slope, None, None, None
+
+
+def terminator_loss(
+    beta: torch.Tensor,  # (B,) β(s') of the current terminator
+    old_beta: torch.Tensor,  # β(s') when the rollout ran
+    continuation_advantage: torch.Tensor,  # A = V_ω(s') − W(s')
+    regularizer: float,  # ξ
+    clip: float,
+    entropy_weight: float,
+) -> torch.Tensor:
+    """mean(−PPO(β/β_old, −(A + ξ)) − c_e·H(β)): terminate more where continuing is worse
+    than the level above's value (A < −ξ); ξ > 0 lengthens options."""
+    advantage = -(continuation_advantage + regularizer)
+    return _Terminator.apply(beta, old_beta, advantage, (clip, entropy_weight))

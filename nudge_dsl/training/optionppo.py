@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import torch
 
-from nudge_dsl.runtime.agent import Agent, sampler
+from nudge_dsl.runtime.agent import Agent, sample
 from nudge_dsl.runtime.hierarchy import Hierarchy
 from nudge_dsl.runtime.networks import RunningNorm
 
@@ -99,12 +99,7 @@ class OptionPPO:
         meta_role = config.meta_logic if agent.spec.meta == "logic" else config.meta_neural
         groups = [
             {
-                "params": list(agent.meta.parameters()),
-                "half_life": meta_role.half_life,
-                "lr": meta_role.learning_rate,
-            },
-            {
-                "params": list(agent.meta_critic.parameters()),
+                "params": [*agent.meta.parameters(), *agent.meta_critic.parameters()],
                 "half_life": meta_role.half_life,
                 "lr": meta_role.learning_rate,
             },
@@ -141,13 +136,14 @@ class OptionPPO:
         record: dict[str, list[torch.Tensor]] = {name: [] for name in Rollout.__dataclass_fields__}
         features = agent.features(self.obs)
         outputs = agent.option_outputs(features) if self.options else None
+        entropies, returns = [], []  # per step: the meta entropy, discounted returns so far
         for _ in range(steps):
             obs = self.obs
             valid = ~self.resetting
             meta_input = agent.meta_inputs(obs)
-            dist = sampler(agent.meta_log_probs(meta_input))
-            sampled = dist.sample()
-            self.stats.meta_entropy.append(float(dist.entropy().mean()))
+            meta_log_probs = agent.meta_log_probs(meta_input)
+            sampled = sample(meta_log_probs)
+            entropies.append(losses.entropy(meta_log_probs).mean())
             needed = hierarchy.meta_needed if self.options else self.needs_decision
             decide = needed & valid
             choice = torch.where(needed, sampled, self.choice)
@@ -166,7 +162,7 @@ class OptionPPO:
                 for name in ("option_action", "option_logp", "option_value"):
                     record[name].append(torch.zeros(n, 1))
                 record["decided"].append(torch.ones(n, 1, dtype=torch.bool))
-            record["meta_logp"].append(dist.log_prob(choice))
+            record["meta_logp"].append(meta_log_probs.gather(1, choice[:, None]).squeeze(1))
             next_obs, reward, terminated, truncated, _ = self.env.step(action.numpy())
             next_obs = torch.as_tensor(next_obs)
             terminated = torch.as_tensor(terminated) & valid
@@ -187,9 +183,7 @@ class OptionPPO:
                 record["next_beta"].append(beta)
             self._count(valid, running, ended, reward, done, terminated, beta)
             self.discounted = self.discounted * config.gamma * (~done) + reward
-            if config.normalize_rewards:
-                self.reward_norm.update(self.discounted[valid])
-                reward = self.reward_norm.scale(reward)
+            returns.append(self.discounted[valid])
             for name, value in (
                 ("obs", obs),
                 ("meta_input", meta_input),
@@ -198,7 +192,7 @@ class OptionPPO:
                 ("choice", choice),
                 ("option", running),
                 ("option_ended", ended),
-                ("reward", reward.float()),
+                ("reward", reward),
                 ("terminated", terminated),
                 ("truncated", truncated),
                 ("valid", valid),
@@ -213,7 +207,13 @@ class OptionPPO:
             self.obs = next_obs
         record["meta_value"].append(agent.meta_value(features))
         self.steps += steps * n
-        return Rollout(**{name: torch.stack(values) for name, values in record.items()})
+        self.stats.meta_entropy.append(float(torch.stack(entropies).mean()))
+        rollout = {name: torch.stack(values) for name, values in record.items()}
+        if config.normalize_rewards:  # one scale for the whole rollout, from every return in it
+            self.reward_norm.update(torch.cat(returns))
+            rollout["reward"] = self.reward_norm.scale(rollout["reward"])
+        rollout["reward"] = rollout["reward"].float()
+        return Rollout(**rollout)
 
     def _count(self, valid, running, ended, reward, done, terminated, beta) -> None:
         v = valid.numpy()
@@ -270,12 +270,9 @@ class OptionPPO:
         chunks = max(1, config.steps_per_update // config.batch_size)
         totals: dict[str, float] = {}
         for _ in range(config.epochs):
-            orders = [torch.randperm(len(b["features"])) for b in batches]
+            shuffled = [_shuffled(batch) for batch in batches]  # then minibatches are slices
             for chunk in range(chunks):
-                parts = [
-                    {k: v[order[chunk::chunks]] for k, v in batch.items()}
-                    for batch, order in zip(batches, orders, strict=True)
-                ]
+                parts = [_chunk(batch, chunk, chunks) for batch in shuffled]
                 terms = self._losses(*parts)
                 loss = sum(terms.values())
                 if not torch.isfinite(loss):
@@ -353,44 +350,49 @@ class OptionPPO:
         role = config.meta_logic if agent.spec.meta == "logic" else config.meta_neural
         terms = {}
         if len(meta["features"]):
-            logp, entropy = losses.chosen(agent.meta_log_probs(meta["input"]), meta["choice"])
-            advantage = (
-                losses.normalized(meta["advantage"])
-                if config.normalize_advantages
-                else meta["advantage"]
-            )
-            terms["meta"] = (
-                losses.policy_loss(logp, meta["logp"], advantage, role.clip)
-                + role.value * ((agent.meta_value(meta["features"]) - meta["target"]) ** 2).mean()
-                - role.entropy * entropy.mean()
+            advantage = meta["advantage"]
+            if config.normalize_advantages:
+                advantage = losses.normalized(advantage)
+            terms["meta"] = losses.actor_critic_loss(
+                agent.meta_log_probs(meta["input"]),
+                agent.meta_value(meta["features"]),
+                meta["choice"],
+                meta["logp"],
+                advantage,
+                meta["target"],
+                role.clip,
+                role.value,
+                role.entropy,
             )
         if acting is not None and len(acting["features"]):
-            opt, count = config.option, len(acting["features"])
-            both = torch.cat([acting["features"], ending["features"]])  # one pass for s and s'
-            logits, values, betas = agent.option_outputs(both)
-            rows = torch.arange(count)
-            log_probs = torch.log_softmax(logits[rows, acting["option"]], dim=1)
-            logp, entropy = losses.chosen(log_probs, acting["action"])
+            opt = config.option
+            logits, values = agent.option_policies(acting["features"])
+            own = acting["option"].unsqueeze(1)  # each row's option
+            width = logits.shape[2]
+            own_logits = logits.gather(1, own[..., None].expand(-1, 1, width)).squeeze(1)
             advantage = acting["advantage"]
             if config.normalize_advantages:
                 advantage = losses.normalized(advantage)
-            value = values[rows, acting["option"]]
-            terms["option"] = (
-                losses.policy_loss(logp, acting["logp"], advantage, opt.clip)
-                + opt.value * ((value - acting["target"]) ** 2).mean()
-                - opt.entropy * entropy.mean()
+            terms["option"] = losses.actor_critic_loss(
+                torch.log_softmax(own_logits, dim=1),
+                values.gather(1, own).squeeze(1),
+                acting["action"],
+                acting["logp"],
+                advantage,
+                acting["target"],
+                opt.clip,
+                opt.value,
+                opt.entropy,
             )
             if len(ending["features"]):
-                beta = betas[count:][torch.arange(len(ending["features"])), ending["option"]]
-                terms["terminator"] = (
-                    losses.terminator_loss(
-                        beta,
-                        ending["beta"],
-                        ending["advantage"],
-                        config.termination_regularizer,
-                        opt.clip,
-                    )
-                    - config.termination_entropy * losses.bernoulli_entropy(beta).mean()
+                betas = agent.option_terminations(ending["features"])
+                terms["terminator"] = losses.terminator_loss(
+                    betas.gather(1, ending["option"].unsqueeze(1)).squeeze(1),
+                    ending["beta"],
+                    ending["advantage"],
+                    config.termination_regularizer,
+                    opt.clip,
+                    config.termination_entropy,
                 )
         return terms
 
@@ -419,6 +421,18 @@ class OptionPPO:
             row[f"beta_{name}"] = float(stats.option_beta[k] / steps) if steps else math.nan
         self.stats = self._fresh_statistics()
         return row
+
+
+def _shuffled(batch: dict) -> dict:
+    order = torch.randperm(len(batch["features"]))
+    return {key: value[order] for key, value in batch.items()}
+
+
+def _chunk(batch: dict, chunk: int, chunks: int) -> dict:
+    """The chunk-th of `chunks` nearly equal slices (views, no copies)."""
+    size = len(batch["features"])
+    start, stop = chunk * size // chunks, (chunk + 1) * size // chunks
+    return {key: value[start:stop] for key, value in batch.items()}
 
 
 def _concatenated(parts: list[dict]) -> dict:

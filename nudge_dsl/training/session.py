@@ -29,7 +29,8 @@ from . import config as configuration
 from .config import TrainConfig
 from .optionppo import OptionPPO, TrainingError, run
 
-CHECKPOINT_FORMAT = 2  # 2: the option hierarchy's state per level
+CHECKPOINT_FORMAT = 3  # 2: the option hierarchy's state per level; 3: one meta param group
+AGENT_FORMATS = (2, 3)  # formats whose agent weights load as they are (eval, rules, play)
 BEST_WINDOW = 200  # episodes behind the success that picks `best.pt`: one update's few are noise
 
 
@@ -316,12 +317,21 @@ def load_checkpoint(session: Session, path: Path, agent_only: bool = False) -> N
         raise SessionError(
             f"{path} is not a readable checkpoint ({type(error).__name__})"
         ) from None
-    if not isinstance(state, dict) or state.get("format") != CHECKPOINT_FORMAT:
+    found = state.get("format") if isinstance(state, dict) else None
+    readable = AGENT_FORMATS if agent_only else (CHECKPOINT_FORMAT,)
+    if found not in readable:
+        if isinstance(found, int) and found in AGENT_FORMATS:
+            raise SessionError(
+                f"{path} was written by an older nudge-dsl (checkpoint format {found}, this "
+                f"one resumes format {CHECKPOINT_FORMAT}); its agent still evaluates "
+                "(`nudge eval`, `nudge rules`), but to train on, start a new run"
+            )
         raise SessionError(f"{path} is not a nudge-dsl checkpoint of format {CHECKPOINT_FORMAT}")
     trainer = session.trainer
     try:
         trainer.agent.load_state_dict(state["agent"])
-        trainer.optimizer.load_state_dict(state["optimizer"])
+        if not agent_only:
+            trainer.optimizer.load_state_dict(state["optimizer"])
     except (RuntimeError, ValueError, KeyError) as error:
         lines = [line.strip() for line in str(error).splitlines() if line.strip()]
         detail = lines[1] if len(lines) > 1 else lines[0] if lines else type(error).__name__
