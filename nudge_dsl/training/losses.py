@@ -44,21 +44,22 @@ class _ActorCritic(torch.autograd.Function):
     @staticmethod
     def forward(ctx, log_probs, value, choice, old_logp, advantage, target, coefficients):
         clip, value_weight, entropy_weight = coefficients
-        rows = len(log_probs)
-        ratio = torch.exp(log_probs.gather(1, choice[:, None]).squeeze(1) - old_logp)
-        surrogate = clipped(ratio, advantage, clip)
+        rows, picked = len(log_probs), choice.unsqueeze(1)
+        ratio = torch.exp(log_probs.gather(1, picked).squeeze(1) - old_logp)
+        unclipped = ratio * advantage
+        surrogate = torch.minimum(unclipped, ratio.clamp(1 - clip, 1 + clip) * advantage)
         finite = log_probs.clamp_min(LOG_ZERO)
-        p = finite.exp()
+        p = finite.exp()  # exactly 0 where log π = −inf, so those entries get no gradient
         error = value - target
-        # d/dlogπ(choice) of PPO is A·ratio where the unclipped term is the smaller one
-        policy_slope = advantage * ratio * (ratio * advantage <= surrogate)
-        slope = p * (finite + 1) * (log_probs >= LOG_ZERO) * (entropy_weight / rows)
-        slope.scatter_add_(1, choice[:, None], (policy_slope * (-1 / rows))[:, None])
-        ctx.save_for_backward(slope, error * (2 * value_weight / rows))
+        # d/dlogπ of Σ p log p is p (1 + log p); of PPO, A·ratio where unclipped is smaller
+        slope = torch.addcmul(p, p, finite).mul_(entropy_weight / rows)
+        policy = (unclipped * (unclipped <= surrogate)).mul_(-1 / rows)
+        slope.scatter_add_(1, picked, policy.unsqueeze(1))
+        ctx.save_for_backward(slope, error.mul(2 * value_weight / rows))
+        negative_entropy = torch.vdot(p.reshape(-1), finite.reshape(-1))
+        squared_error = torch.vdot(error, error)
         return (
-            -surrogate.sum()
-            + value_weight * error.square().sum()
-            + entropy_weight * (p * finite).sum()
+            squared_error * value_weight - surrogate.sum() + negative_entropy * entropy_weight
         ) / rows
 
     @staticmethod
@@ -88,17 +89,17 @@ class _Terminator(torch.autograd.Function):
     def forward(ctx, beta, old_beta, advantage, coefficients):
         clip, entropy_weight = coefficients
         rows = len(beta)
-        scale = 1 / old_beta.clamp_min(EDGE)
+        scale = old_beta.clamp_min(EDGE).reciprocal()
         ratio = beta * scale
-        surrogate = clipped(ratio, advantage, clip)
+        unclipped = ratio * advantage
+        surrogate = torch.minimum(unclipped, ratio.clamp(1 - clip, 1 + clip) * advantage)
         p = beta.clamp(EDGE, 1 - EDGE)
-        log_p, log_not = p.log(), torch.log1p(-p)
-        inside = (beta >= EDGE) & (beta <= 1 - EDGE)
-        policy_slope = advantage * scale * (ratio * advantage <= surrogate)
-        entropy_slope = (log_not - log_p) * inside  # dH/dβ
-        ctx.save_for_backward((policy_slope + entropy_weight * entropy_slope) * (-1 / rows))
-        entropy_sum = -(p * log_p + (1 - p) * log_not).sum()
-        return -(surrogate.sum() + entropy_weight * entropy_sum) / rows
+        entropy = torch.special.entr(p) + torch.special.entr(1 - p)
+        # dH/dβ = −logit β inside the clamp (0 outside); d PPO/dβ = A/β_old where unclipped
+        policy = (unclipped <= surrogate) * advantage * scale
+        slope = torch.logit(p).mul_(p == beta).mul_(entropy_weight).sub_(policy).mul_(1 / rows)
+        ctx.save_for_backward(slope)
+        return -(surrogate.sum() + entropy.sum() * entropy_weight) / rows
 
     @staticmethod
     def backward(ctx, grad):

@@ -22,7 +22,7 @@ from nudge_dsl.runtime.agent import Agent, sample
 from nudge_dsl.runtime.hierarchy import Hierarchy
 from nudge_dsl.runtime.networks import RunningNorm
 
-from . import advantages, losses
+from . import advantages, flat, losses
 from .config import TrainConfig
 
 
@@ -74,9 +74,12 @@ class OptionPPO:
         self.agent, self.env, self.config = agent, env, config
         self.reward_norm = RunningNorm(())
         self.options = len(agent.spec.options)
-        self.optimizer = torch.optim.Adam(self._parameter_groups(), eps=1e-5, fused=True)
+        groups = self._parameter_groups()
+        for group in groups:  # one buffer per group: zeroing, clipping and Adam act once
+            group["params"] = [flat.packed(group["params"])]
+        self.optimizer = torch.optim.Adam(groups, eps=1e-5, fused=True)
         self.base_rates = [group["lr"] for group in self.optimizer.param_groups]
-        self.trainable = [p for group in self.optimizer.param_groups for p in group["params"]]
+        self.trainable = [group["params"][0] for group in self.optimizer.param_groups]
         self.update = 0
         self.steps = 0
         n = config.num_envs
@@ -129,13 +132,12 @@ class OptionPPO:
 
     # --- acting -------------------------------------------------------------------------
 
-    @torch.no_grad()
+    @torch.inference_mode()  # acting needs no autograd bookkeeping at all
     def collect(self) -> Rollout:
         config, agent, hierarchy = self.config, self.agent, self.hierarchy
         steps, n = config.rollout_length, config.num_envs
         record: dict[str, list[torch.Tensor]] = {name: [] for name in Rollout.__dataclass_fields__}
-        features = agent.features(self.obs)
-        outputs = agent.option_outputs(features) if self.options else None
+        outputs = agent.option_outputs(agent.features(self.obs)) if self.options else None
         entropies, returns = [], []  # per step: the meta entropy, discounted returns so far
         for _ in range(steps):
             obs = self.obs
@@ -147,7 +149,6 @@ class OptionPPO:
             needed = hierarchy.meta_needed if self.options else self.needs_decision
             decide = needed & valid
             choice = torch.where(needed, sampled, self.choice)
-            record["meta_value"].append(agent.meta_value(features))
             if self.options:
                 logits, values, _ = outputs
                 step = hierarchy.act(choice, logits)
@@ -169,9 +170,8 @@ class OptionPPO:
             truncated = torch.as_tensor(truncated) & valid
             reward = torch.as_tensor(reward, dtype=torch.float64)
             done = terminated | truncated
-            features = agent.features(next_obs)
             if self.options:
-                outputs = agent.option_outputs(features)
+                outputs = agent.option_outputs(agent.features(next_obs))
                 _, next_values, next_betas = outputs
                 beta = next_betas.gather(1, running)
                 ended = hierarchy.stop(next_betas, done)
@@ -205,15 +205,17 @@ class OptionPPO:
                 self.needs_decision = ended[:, 0] | ~valid
             self.resetting = done
             self.obs = next_obs
-        record["meta_value"].append(agent.meta_value(features))
         self.steps += steps * n
         self.stats.meta_entropy.append(float(torch.stack(entropies).mean()))
-        rollout = {name: torch.stack(values) for name, values in record.items()}
+        rollout = {name: torch.stack(values) for name, values in record.items() if values}
+        seen = torch.cat([rollout["obs"], self.obs.unsqueeze(0)])  # s_0 … s_T
+        rollout["meta_value"] = agent.meta_value(agent.features(seen))  # the critic, once
         if config.normalize_rewards:  # one scale for the whole rollout, from every return in it
             self.reward_norm.update(torch.cat(returns))
             rollout["reward"] = self.reward_norm.scale(rollout["reward"])
         rollout["reward"] = rollout["reward"].float()
-        return Rollout(**rollout)
+        with torch.inference_mode(False):  # normal tensors again: the update differentiates
+            return Rollout(**{name: value.clone() for name, value in rollout.items()})
 
     def _count(self, valid, running, ended, reward, done, terminated, beta) -> None:
         v = valid.numpy()
@@ -281,7 +283,7 @@ class OptionPPO:
                         f"the {', '.join(bad)} loss became {float(loss.detach())} "
                         f"at update {self.update + 1}"
                     )
-                self.optimizer.zero_grad()
+                flat.zero_gradients(self.trainable)
                 loss.backward()
                 torch.nn.utils.clip_grad_norm_(self.trainable, config.max_grad_norm, foreach=True)
                 self.optimizer.step()

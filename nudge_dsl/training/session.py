@@ -26,6 +26,7 @@ from nudge_dsl.compiler import CompileOptions, TypedProgram, lower_file
 from nudge_dsl.runtime.agent import Agent, AgentError, describe
 
 from . import config as configuration
+from .board import open_board
 from .config import TrainConfig
 from .optionppo import OptionPPO, TrainingError, run
 
@@ -381,7 +382,7 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
     rows: list[dict] = []
     metrics_path = session.directory / "metrics.csv"
     writer_state: dict = {}
-    board = tensorboard_writer(session.directory, session.trainer.steps)
+    board = open_board(session.directory, session.trainer.steps)
 
     def record(row: dict) -> None:
         rows.append(row)
@@ -393,9 +394,7 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
                 writer.writeheader()
             writer.writerow(row)
         if board is not None:
-            for key, value in row.items():
-                if key not in ("update", "steps") and not math.isnan(value):
-                    board.add_scalar(key, value, row["steps"])
+            board.log(row)
         success = session.success_window(row)
         if not math.isnan(success) and success > session.best_success:
             session.best_success = success
@@ -418,16 +417,6 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
     if not (session.checkpoints / "best.pt").exists():  # too short a run for a full window
         save_checkpoint(session, "best.pt")
     return rows
-
-
-def tensorboard_writer(directory: Path, steps: int = 0):
-    """A TensorBoard writer into RUN/tensorboard when `tensorboard` is installed, else None;
-    on resume, points logged after the checkpoint (at `steps`) are purged, as in metrics.csv."""
-    try:
-        from torch.utils.tensorboard import SummaryWriter
-    except ImportError:  # optional: metrics.csv always has the same numbers
-        return None
-    return SummaryWriter(str(directory / "tensorboard"), purge_step=steps + 1 if steps else None)
 
 
 def learned_rules(session: Session, min_weight: float | None = None, as_json=False):
