@@ -27,6 +27,7 @@ import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
+import numpy as np
 import torch
 from torch import nn
 
@@ -68,6 +69,11 @@ class _Layer(nn.Module):
         self.rule_indices = buffers.rule_indices
         for name, array in buffers.arrays().items():
             self.register_buffer(name, torch.from_numpy(array.copy()), persistent=False)
+        # one group per instance, in order (no body-only variables, no empty bodies)
+        columns = buffers.instance_groups
+        self.groups_are_instances = columns.shape[1] == 1 and np.array_equal(
+            columns[:, 0], np.arange(len(columns))
+        )
 
 
 @dataclass(frozen=True)
@@ -181,9 +187,10 @@ class TensorProgram(nn.Module):
             groups = rows
         else:
             groups = segment_softor(rows, layer.row_group, layer.groups, self.gamma).clamp(max=1)
-        groups = torch.cat([groups, torch.ones_like(groups[:, :1])], dim=1)
-        instances = _gathered(groups, layer.instance_groups).prod(dim=-1)
-        instances = instances * weights[layer.instance_rule]
+        if not layer.groups_are_instances:
+            groups = torch.cat([groups, torch.ones_like(groups[:, :1])], dim=1)
+            groups = _gathered(groups, layer.instance_groups).prod(dim=-1)
+        instances = groups * weights[layer.instance_rule]
         heads = segment_softor(instances, layer.instance_slot, len(layer.head_atoms), self.gamma)
         return values.index_copy(1, layer.head_atoms, heads.clamp(max=1))
 
