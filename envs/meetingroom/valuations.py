@@ -19,11 +19,11 @@ def _truth(condition: torch.Tensor) -> torch.Tensor:
 
 
 def _target(obs: torch.Tensor, axis: int) -> torch.Tensor:
-    return obs[:, LAYOUT.target_delta][:, axis]
+    return obs[:, LAYOUT.target_delta.start + axis]
 
 
 def _elevator(obs: torch.Tensor, axis: int) -> torch.Tensor:
-    return obs[:, LAYOUT.elevator_delta][:, axis]
+    return obs[:, LAYOUT.elevator_delta.start + axis]
 
 
 def on_target_floor(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:

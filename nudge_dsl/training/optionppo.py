@@ -22,8 +22,9 @@ from nudge_dsl.runtime.agent import Agent, sample
 from nudge_dsl.runtime.hierarchy import Hierarchy
 from nudge_dsl.runtime.networks import RunningNorm
 
-from . import advantages, flat, losses
+from . import advantages, losses
 from .config import TrainConfig
+from .flat import PackedParameters
 
 
 class TrainingError(RuntimeError):
@@ -75,11 +76,11 @@ class OptionPPO:
         self.reward_norm = RunningNorm(())
         self.options = len(agent.spec.options)
         groups = self._parameter_groups()
-        for group in groups:  # one buffer per group: zeroing, clipping and Adam act once
-            group["params"] = [flat.packed(group["params"])]
+        self.parameters = PackedParameters([group["params"] for group in groups])
+        for group, leaf in zip(groups, self.parameters.groups, strict=True):
+            group["params"] = [leaf]
         self.optimizer = torch.optim.Adam(groups, eps=1e-5, fused=True)
         self.base_rates = [group["lr"] for group in self.optimizer.param_groups]
-        self.trainable = [group["params"][0] for group in self.optimizer.param_groups]
         self.update = 0
         self.steps = 0
         n = config.num_envs
@@ -222,19 +223,20 @@ class OptionPPO:
         self.episode_return += np.where(v, reward.numpy(), 0.0)
         self.episode_length += v
         if self.options:
+            running, ended, beta = running.numpy(), ended.numpy(), beta.numpy()
             for level in range(running.shape[1]):
-                c, e = running[:, level].numpy(), ended[:, level].numpy() & v
+                c, e = running[:, level], ended[:, level] & v
                 np.add.at(self.stats.option_steps, c[v], 1)
-                np.add.at(self.stats.option_beta, c[v], beta[:, level].numpy()[v])
+                np.add.at(self.stats.option_beta, c[v], beta[:, level][v])
                 self.arc_length[:, level] += v
                 np.add.at(self.stats.option_arcs, c[e], 1)
                 np.add.at(self.stats.option_arc_steps, c[e], self.arc_length[e, level])
                 self.arc_length[e, level] = 0
         finished = done.numpy()
-        for i in np.flatnonzero(finished):
-            self.stats.returns.append(float(self.episode_return[i]))
-            self.stats.successes.append(bool(terminated[i]))
-            self.stats.lengths.append(int(self.episode_length[i]))
+        rows = np.flatnonzero(finished)
+        self.stats.returns.extend(self.episode_return[rows].tolist())
+        self.stats.successes.extend(terminated.numpy()[rows].tolist())
+        self.stats.lengths.extend(self.episode_length[rows].tolist())
         self.episode_return[finished] = 0
         self.episode_length[finished] = 0
 
@@ -283,9 +285,9 @@ class OptionPPO:
                         f"the {', '.join(bad)} loss became {float(loss.detach())} "
                         f"at update {self.update + 1}"
                     )
-                flat.zero_gradients(self.trainable)
+                self.parameters.zero_gradients()
                 loss.backward()
-                torch.nn.utils.clip_grad_norm_(self.trainable, config.max_grad_norm, foreach=True)
+                self.parameters.clip_gradient_norm(config.max_grad_norm)
                 self.optimizer.step()
                 for name, value in terms.items():
                     share = float(value.detach()) / (config.epochs * chunks)
