@@ -3,12 +3,13 @@
 (MLP 64×64, the thesis's update schedule: 512 steps per update, batches of 256, 6
 epochs) on the same vector environment. Needs the `bench` extra (stable-baselines3).
 
-    python benchmarks/train_throughput.py [--steps 60000] [--envs 64]
+    python benchmarks/train_throughput.py [--steps 60000] [--envs 64] [--rounds 3]
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
 import tempfile
 import time
 from pathlib import Path
@@ -22,6 +23,7 @@ from nudge_dsl.training.config import load
 
 ROOT = Path(__file__).resolve().parent.parent
 THESIS = {"n_buildings": 1, "n_floors": 4}
+BASELINE = "Stable-Baselines3 PPO (MLP 64)"
 
 
 def ours(rule_file: str, meta: str, steps: int, envs: int, folder: Path) -> float:
@@ -100,34 +102,43 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=60_000)
     parser.add_argument("--envs", type=int, default=64)
+    parser.add_argument("--rounds", type=int, default=3, help="interleaved runs of each")
     args = parser.parse_args()
     torch.set_num_threads(1)  # the same for every contender; small nets gain nothing from two
-    with tempfile.TemporaryDirectory() as folder:
-        rows = [
-            (
-                "ω-NUDGE (rules/meetingroom.pl)",
-                ours("rules/meetingroom.pl", "logic", args.steps, args.envs, Path(folder)),
-            ),
-            (
-                "NUDGE flat (meetingroom_flat.pl)",
-                ours("rules/meetingroom_flat.pl", "logic", args.steps, args.envs, Path(folder)),
-            ),
-            (
-                "neural flat PPO (MLP 64)",
-                ours("rules/meetingroom_flat.pl", "neural", args.steps, args.envs, Path(folder)),
-            ),
-        ]
+    steps, envs = args.steps, args.envs
+    contenders = {
+        "ω-NUDGE (rules/meetingroom.pl)": ("rules/meetingroom.pl", "logic"),
+        "NUDGE flat (meetingroom_flat.pl)": ("rules/meetingroom_flat.pl", "logic"),
+        "neural flat PPO (MLP 64)": ("rules/meetingroom_flat.pl", "neural"),
+    }
     try:
-        baseline = stable_baselines(args.steps, args.envs)
-        rows.append(("Stable-Baselines3 PPO (MLP 64)", baseline))
+        import stable_baselines3  # noqa: F401
+
+        contenders[BASELINE] = None
     except ImportError:
-        baseline = None
         print("stable-baselines3 is not installed: pip install 'nudge-dsl[bench]'")
-    print(f"MeetingRoom 1x4, {args.envs} envs, {args.steps:,} steps each, 512/256/6, 1 thread")
-    print(f"{'agent':<36} {'steps/s':>10} {'vs SB3':>8}")
-    for name, rate in rows:
-        ratio = f"{rate / baseline:>7.1f}×" if baseline else ""
-        print(f"{name:<36} {rate:>10,.0f} {ratio}")
+
+    rates: dict[str, list[float]] = {name: [] for name in contenders}
+    with tempfile.TemporaryDirectory() as folder:
+        for _ in range(args.rounds):  # round-robin, so a noisy spell hits every contender
+            for name, agent in contenders.items():
+                rate = (
+                    stable_baselines(steps, envs)
+                    if agent is None
+                    else ours(*agent, steps, envs, Path(folder))
+                )
+                rates[name].append(rate)
+    best = {name: max(values) for name, values in rates.items()}
+    baseline = best.get(BASELINE)
+    print(
+        f"MeetingRoom 1x4, {envs} envs, {steps:,} steps each, 512/256/6, 1 thread, "
+        f"{args.rounds} interleaved rounds"
+    )
+    print(f"{'agent':<36} {'best':>9} {'median':>9} {'vs SB3':>8}")
+    for name, values in rates.items():
+        ratio = f"{best[name] / baseline:>7.1f}×" if baseline else ""
+        print(f"{name:<36} {best[name]:>9,.0f} {statistics.median(values):>9,.0f} {ratio}")
+    print("steps/s; vs SB3 compares the best runs (noise only ever slows a run down)")
 
 
 if __name__ == "__main__":

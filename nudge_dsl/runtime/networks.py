@@ -6,16 +6,31 @@ import itertools
 import math
 
 import torch
+import torch.nn.functional as F
 from torch import nn
 
 
-def mlp(inputs: int, hidden: tuple[int, ...], outputs: int) -> nn.Sequential:
+class MLP(nn.Sequential):
+    """Linear layers with tanh between them. The forward calls the functions directly:
+    one module call instead of one per layer (the layers are tiny, the calls are not)."""
+
+    def __init__(self, *layers: nn.Module) -> None:
+        super().__init__(*layers)
+        self.linears = tuple(layer for layer in layers if isinstance(layer, nn.Linear))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        for index, layer in enumerate(self.linears):
+            x = F.linear(torch.tanh(x) if index else x, layer.weight, layer.bias)
+        return x
+
+
+def mlp(inputs: int, hidden: tuple[int, ...], outputs: int) -> MLP:
     layers: list[nn.Module] = []
     sizes = (inputs, *hidden)
     for a, b in itertools.pairwise(sizes):
         layers += [nn.Linear(a, b), nn.Tanh()]
     layers.append(nn.Linear(sizes[-1], outputs))
-    return nn.Sequential(*layers)
+    return MLP(*layers)
 
 
 class OptionMLPs(nn.Module):

@@ -34,7 +34,10 @@ def bernoulli_entropy(p: torch.Tensor) -> torch.Tensor:
 
 
 def normalized(x: torch.Tensor) -> torch.Tensor:
-    return (x - x.mean()) / (x.std(unbiased=False) + 1e-8) if x.numel() > 1 else x
+    if x.numel() < 2:
+        return x
+    std, mean = torch.std_mean(x, correction=0)
+    return (x - mean) / (std + 1e-8)
 
 
 # --- the losses, one node each --------------------------------------------------------
