@@ -211,3 +211,17 @@ def test_a_run_config_trains_again_with_its_settings(tmp_path: Path) -> None:
     (again,) = (tmp_path / "b").iterdir()
     text = (again / "config.toml").read_text()
     assert "gamma = 0.8" in text and "n_floors = 2" in text
+
+
+def test_an_older_checkpoint_still_evaluates_but_does_not_resume(tmp_path: Path) -> None:
+    run = make(META, tmp_path, total_steps=1024)
+    sessions.train(run)
+    latest = run.directory / "checkpoints" / "latest.pt"
+    state = torch.load(latest, weights_only=True)
+    state["format"] = 2  # the agent's weights are laid out as in format 2
+    torch.save(state, latest)
+    opened = sessions.open_run(run.directory, checkpoint="latest")
+    for mine, saved in zip(parameters(opened), parameters(run), strict=True):
+        assert torch.equal(mine, saved)
+    with pytest.raises(sessions.SessionError, match=r"older nudge-dsl .*format 2.*start a new"):
+        sessions.resume(run.directory)
