@@ -35,6 +35,7 @@ class Hierarchy:
         self.option = torch.zeros(count, self.depth, dtype=torch.long)
         self.local = torch.zeros(count, self.depth, dtype=torch.long)
         self.needs = torch.ones(count, self.depth, dtype=torch.bool)  # level ℓ takes a new option
+        self.all_decided = torch.ones(count, dtype=torch.bool)
 
     @property
     def meta_needed(self) -> torch.Tensor:
@@ -43,23 +44,28 @@ class Hierarchy:
     def act(self, meta_choice: torch.Tensor, logits: torch.Tensor, greedy: bool = False) -> Step:
         """Run the levels top-down from the meta choice (taken where `meta_needed`);
         `logits` (N, K, W) are every option's on s_t."""
-        option, local = self.option.clone(), self.local.clone()
         chosen = self.agent.root_options[meta_choice]
-        option[:, 0] = torch.where(self.needs[:, 0], chosen, option[:, 0])
-        decided = torch.ones_like(self.needs)
-        log_prob = torch.zeros(option.shape, dtype=logits.dtype)
+        running = torch.where(self.needs[:, 0], chosen, self.option[:, 0])
+        options, decisions, picks, log_probs = [], [], [], []
         for level in range(self.depth):
-            log_probs = torch.log_softmax(logits[self.rows, option[:, level]], dim=1)
-            pick = log_probs.argmax(dim=1) if greedy else sample(log_probs)
+            choice_log_probs = torch.log_softmax(logits[self.rows, running], dim=1)
+            pick = choice_log_probs.argmax(dim=1) if greedy else sample(choice_log_probs)
+            options.append(running)
             if level + 1 < self.depth:  # an option over options picks when its child stopped
-                decided[:, level] = self.needs[:, level + 1]
-                child = self.agent.option_actions[option[:, level], pick]
-                option[:, level + 1] = torch.where(decided[:, level], child, option[:, level + 1])
-            local[:, level] = torch.where(decided[:, level], pick, local[:, level])
-            log_prob[:, level] = log_probs.gather(1, local[:, level, None]).squeeze(1)
-        self.option, self.local = option, local
-        action = self.agent.option_actions[option[:, -1], local[:, -1]]
-        return Step(option, decided, local, log_prob, action)
+                decided = self.needs[:, level + 1]
+                pick = torch.where(decided, pick, self.local[:, level])
+                child = self.agent.option_actions[running, pick]
+                running = torch.where(decided, child, self.option[:, level + 1])
+            else:  # the lowest level picks an action every step
+                decided = self.all_decided
+            decisions.append(decided)
+            picks.append(pick)
+            log_probs.append(choice_log_probs.gather(1, pick.unsqueeze(1)))
+        self.option, self.local = torch.stack(options, 1), torch.stack(picks, 1)
+        action = self.agent.option_actions[running, pick]
+        return Step(
+            self.option, torch.stack(decisions, 1), self.local, torch.cat(log_probs, 1), action
+        )
 
     def stop(self, betas: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
         """Draw terminations bottom-up from β (N, K) on s_{t+1}; (N, D) bool: who stopped."""

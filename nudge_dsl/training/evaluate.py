@@ -82,7 +82,7 @@ def _defined(value):
     return value
 
 
-@torch.no_grad()
+@torch.inference_mode()  # nothing here is ever differentiated
 def evaluate(
     agent: Agent,
     env,

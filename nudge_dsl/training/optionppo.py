@@ -139,14 +139,14 @@ class OptionPPO:
         steps, n = config.rollout_length, config.num_envs
         record: dict[str, list[torch.Tensor]] = {name: [] for name in Rollout.__dataclass_fields__}
         outputs = agent.option_outputs(agent.features(self.obs)) if self.options else None
-        entropies, returns = [], []  # per step: the meta entropy, discounted returns so far
+        every_log_prob, returns = [], []  # per step: the meta policy, discounted returns so far
         for _ in range(steps):
             obs = self.obs
             valid = ~self.resetting
             meta_input = agent.meta_inputs(obs)
             meta_log_probs = agent.meta_log_probs(meta_input)
             sampled = sample(meta_log_probs)
-            entropies.append(losses.entropy(meta_log_probs).mean())
+            every_log_prob.append(meta_log_probs)
             needed = hierarchy.meta_needed if self.options else self.needs_decision
             decide = needed & valid
             choice = torch.where(needed, sampled, self.choice)
@@ -207,7 +207,8 @@ class OptionPPO:
             self.resetting = done
             self.obs = next_obs
         self.steps += steps * n
-        self.stats.meta_entropy.append(float(torch.stack(entropies).mean()))
+        entropy = losses.entropy(torch.cat(every_log_prob))  # over every step and environment
+        self.stats.meta_entropy.append(float(entropy.mean()))
         rollout = {name: torch.stack(values) for name, values in record.items() if values}
         seen = torch.cat([rollout["obs"], self.obs.unsqueeze(0)])  # s_0 … s_T
         rollout["meta_value"] = agent.meta_value(agent.features(seen))  # the critic, once
