@@ -69,10 +69,12 @@ class _Layer(nn.Module):
         self.rule_indices = buffers.rule_indices
         for name, array in buffers.arrays().items():
             self.register_buffer(name, torch.from_numpy(array.copy()), persistent=False)
-        # one group per instance, in order (no body-only variables, no empty bodies)
+        # one group per instance, in order (no body-only variables, no facts)
         columns = buffers.instance_groups
-        self.groups_are_instances = columns.shape[1] == 1 and np.array_equal(
-            columns[:, 0], np.arange(len(columns))
+        self.groups_are_instances = (
+            columns.shape[1] == 1
+            and buffers.groups == len(columns)  # a fact points at the padding column instead
+            and np.array_equal(columns[:, 0], np.arange(len(columns)))
         )
 
 
@@ -188,7 +190,7 @@ class TensorProgram(nn.Module):
         else:
             groups = segment_softor(rows, layer.row_group, layer.groups, self.gamma).clamp(max=1)
         if not layer.groups_are_instances:
-            groups = torch.cat([groups, torch.ones_like(groups[:, :1])], dim=1)
+            groups = torch.cat([groups, groups.new_ones(len(groups), 1)], dim=1)  # the padding 1
             groups = _gathered(groups, layer.instance_groups).prod(dim=-1)
         instances = groups * weights[layer.instance_rule]
         heads = segment_softor(instances, layer.instance_slot, len(layer.head_atoms), self.gamma)

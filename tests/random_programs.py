@@ -90,7 +90,8 @@ def _rule(draw, head, head_types, usable, types, allow_negation, weights):
     candidates = sorted(usable)
     body = []
     bound: dict[str, str] = {}
-    for _ in range(draw(st.integers(1, 3))):
+    length = 0 if draw(st.integers(0, 9)) == 0 else draw(st.integers(1, 3))  # some facts
+    for _ in range(length):
         predicate = draw(st.sampled_from(candidates))
         negated = (
             allow_negation and predicate != head and draw(st.booleans()) and draw(st.booleans())
@@ -124,4 +125,6 @@ def _rule(draw, head, head_types, usable, types, allow_negation, weights):
             head_args.append(draw(st.sampled_from(types[type_name])))
     head_atom = f"{head}({', '.join(head_args)})" if head_args else head
     weight = draw(st.sampled_from(["", "0.75 :: ", "0.3 :: "])) if weights else "1.0 :: "
+    if not literals:
+        return f"{weight}{head_atom}."
     return f"{weight}{head_atom} :- {', '.join(literals)}."

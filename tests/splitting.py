@@ -67,7 +67,7 @@ def split_type(program: RandomProgram, rng) -> Split | None:
         if line.startswith(":-"):
             continue
         weight, _, rule = line.rpartition(":: ")
-        head, body = rule.rstrip(".").split(" :- ")
+        head, _, body = rule.rstrip(".").partition(" :- ")  # a fact has no body
         literals = [head, *(m.group(0) for m in ATOM.finditer(body) if m.group(2))]
         variables = sorted(
             {

@@ -119,8 +119,12 @@ def rules_of(text: str) -> tuple[list[str], list[str]]:
 
 
 def body_literals(rule: str) -> tuple[str, list[str]]:
-    head, body = rule.rstrip(".").split(" :- ")
+    head, _, body = rule.rstrip(".").partition(" :- ")  # a fact has no body
     return head, re.findall(r"(?:not )?\w+(?:\([^)]*\))?", body)
+
+
+def rule_text(head: str, literals: list[str]) -> str:
+    return f"{head} :- {', '.join(literals)}." if literals else f"{head}."
 
 
 @SETTINGS
@@ -140,7 +144,7 @@ def test_reordering_rules_and_body_atoms(program: RandomProgram, rng) -> None:
     for rule in rules:
         head, literals = body_literals(rule)
         rng.shuffle(literals)
-        shuffled.append(f"{head} :- {', '.join(literals)}.")
+        shuffled.append(rule_text(head, literals))
     text = "\n".join(declarations + shuffled) + "\n"
     obs = crisp(program, rng)
     assert truth(program, text, obs) == truth(program, program.text, obs)
@@ -152,8 +156,10 @@ def test_duplicating_a_body_atom(program: RandomProgram, rng) -> None:
     declarations, rules = rules_of(program.text)
     index = rng.randrange(len(rules))
     head, literals = body_literals(rules[index])
+    if not literals:  # a fact: nothing to duplicate
+        return
     literals.append(rng.choice(literals))
-    rules[index] = f"{head} :- {', '.join(literals)}."
+    rules[index] = rule_text(head, literals)
     obs = crisp(program, rng)
     text = "\n".join(declarations + rules) + "\n"
     assert truth(program, text, obs) == truth(program, program.text, obs)
