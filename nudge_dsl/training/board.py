@@ -26,17 +26,17 @@ class Board:
         self._thread.start()
 
     def log(self, row: dict) -> None:
-        self._raise_failure()
+        self.raise_failure()
         self._rows.put(dict(row))
 
     def close(self) -> None:
-        """Write what is queued, then close the event file."""
+        """Write what is queued, then close the event file; never raises, so it cannot
+        hide the error a run stops with (call `raise_failure` after it)."""
         self._rows.put(None)
         self._thread.join()
         self._writer.close()
-        self._raise_failure()
 
-    def _raise_failure(self) -> None:
+    def raise_failure(self) -> None:
         if self._error is not None:
             raise TrainingError(
                 f"TensorBoard logging failed ({self._error}); metrics.csv has every update"

@@ -416,6 +416,8 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
     save_checkpoint(session, "latest.pt")
     if not (session.checkpoints / "best.pt").exists():  # too short a run for a full window
         save_checkpoint(session, "best.pt")
+    if board is not None:
+        board.raise_failure()  # after the checkpoints: a logging failure loses no training
     return rows
 
 
