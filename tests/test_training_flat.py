@@ -59,3 +59,27 @@ def test_the_modules_see_the_packed_values_and_checkpoints_round_trip() -> None:
     fresh_parameters = PackedParameters([list(fresh.parameters())])
     fresh.load_state_dict(state)  # copies into the views: the packed buffer follows
     torch.testing.assert_close(fresh_parameters.groups[0], parameters.groups[0])
+
+
+def test_a_group_no_loss_reaches_sits_out_the_step_as_separate_tensors_do() -> None:
+    separate, packed = two_part_model(3), two_part_model(3)
+    reference = torch.optim.Adam(
+        [{"params": list(separate[0].parameters())}, {"params": list(separate[1].parameters())}],
+        lr=0.01,
+    )
+    parameters = PackedParameters([list(packed[0].parameters()), list(packed[1].parameters())])
+    optimizer = torch.optim.Adam([{"params": [leaf]} for leaf in parameters.groups], lr=0.01)
+    x = torch.randn(7, 5, generator=torch.Generator().manual_seed(0))
+    for step in range(3):
+        both = step == 0  # afterwards only the first part has a loss
+        reference.zero_grad()  # sets gradients to None: the second part sits out
+        loss = (separate[0](x) ** 2).sum() + (separate[1](x).sum() if both else 0)
+        loss.backward()
+        reference.step()
+        parameters.zero_gradients()
+        loss = (packed[0](x) ** 2).sum() + (packed[1](x).sum() if both else 0)
+        loss.backward()
+        parameters.step(optimizer, [True, both])
+    for mine, theirs in zip(packed.parameters(), separate.parameters(), strict=True):
+        torch.testing.assert_close(mine, theirs)
+    assert optimizer.state[parameters.groups[1]]["step"] == 1

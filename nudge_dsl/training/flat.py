@@ -34,6 +34,7 @@ class PackedParameters:
                 inner += count
             self.groups.append(leaf)
             offset += size
+        self._group_gradients = [leaf.grad for leaf in self.groups]
 
     def zero_gradients(self) -> None:
         """In place: the parameters' gradients are views, so they are never set to None."""
@@ -44,3 +45,13 @@ class PackedParameters:
         norm = torch.linalg.vector_norm(self.gradient)
         self.gradient.mul_((max_norm / (norm + 1e-6)).clamp(max=1.0))
         return norm
+
+    def step(self, optimizer: torch.optim.Optimizer, reached: list[bool]) -> None:
+        """`optimizer.step()` for the groups a loss reached this minibatch; the others sit
+        out, as parameters without gradients do, instead of moving on Adam's momentum."""
+        idle = [i for i, on in enumerate(reached) if not on]
+        for i in idle:
+            self.groups[i].grad = None
+        optimizer.step()
+        for i in idle:
+            self.groups[i].grad = self._group_gradients[i]

@@ -76,6 +76,7 @@ class OptionPPO:
         self.reward_norm = RunningNorm(())
         self.options = len(agent.spec.options)
         groups = self._parameter_groups()
+        self.group_losses = [group.pop("losses") for group in groups]  # the terms reaching it
         self.parameters = PackedParameters([group["params"] for group in groups])
         for group, leaf in zip(groups, self.parameters.groups, strict=True):
             group["params"] = [leaf]
@@ -106,13 +107,17 @@ class OptionPPO:
                 "params": [*agent.meta.parameters(), *agent.meta_critic.parameters()],
                 "half_life": meta_role.half_life,
                 "lr": meta_role.learning_rate,
+                "losses": {"meta"},
             },
         ]
         if self.options:
-            parts = list(agent.nets.parameters())
-            option = config.option
             groups.append(
-                {"params": parts, "half_life": option.half_life, "lr": option.learning_rate}
+                {
+                    "params": list(agent.nets.parameters()),
+                    "half_life": config.option.half_life,
+                    "lr": config.option.learning_rate,
+                    "losses": {"option", "terminator"},
+                }
             )
         for group in groups:
             group["params"] = [p for p in group["params"] if p.requires_grad]
@@ -289,7 +294,8 @@ class OptionPPO:
                 self.parameters.zero_gradients()
                 loss.backward()
                 self.parameters.clip_gradient_norm(config.max_grad_norm)
-                self.optimizer.step()
+                reached = [bool(losses & terms.keys()) for losses in self.group_losses]
+                self.parameters.step(self.optimizer, reached)
                 for name, value in terms.items():
                     share = float(value.detach()) / (config.epochs * chunks)
                     totals[name] = totals.get(name, 0.0) + share
