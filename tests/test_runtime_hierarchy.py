@@ -131,6 +131,7 @@ def test_an_option_checkpoint_loads_into_a_wider_bank(tmp_path: Path) -> None:
     )
     program = lower_file(str(narrow))
     source = Agent(describe(program, "logic", 58), program, CompileOptions())
+    source.obs_norm.update(torch.randn(100, 58, generator=torch.Generator().manual_seed(0)) + 2)
     save_option(source, 0, tmp_path / "a.pt")
     wide = tmp_path / "wide.pl"
     wide.write_text(
@@ -145,6 +146,8 @@ def test_an_option_checkpoint_loads_into_a_wider_bank(tmp_path: Path) -> None:
     assert saved["actor.2"].shape == (16, 4) and target.nets.weights[2].shape[-1] == 6
     for key, tensor in saved.items():
         assert torch.equal(loaded[key], tensor), key
+    obs = torch.randn(4, 58)  # the loaded normaliser is in force at once, not after an update
+    assert torch.equal(target.features(obs), source.features(obs))
 
 
 def test_resuming_an_environment_without_state_starts_every_level_afresh(tmp_path: Path) -> None:

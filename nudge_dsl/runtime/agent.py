@@ -319,8 +319,7 @@ class Agent(nn.Module):
                     else:
                         parameter.copy_(tensor)
         if "obs_norm.mean" in state and state["obs_norm.mean"].shape == self.obs_norm.mean.shape:
-            self.obs_norm.mean.copy_(state["obs_norm.mean"])
-            self.obs_norm.var.copy_(state["obs_norm.var"])
+            self.obs_norm.set_statistics(state["obs_norm.mean"], state["obs_norm.var"])
 
 
 def save_option(agent: Agent, index: int, path: Path) -> None:

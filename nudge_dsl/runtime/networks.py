@@ -93,6 +93,12 @@ class RunningNorm(nn.Module):
         self._shift = self.mean.float()
         self._scale = torch.rsqrt(self.var + 1e-8).float()
 
+    @torch.no_grad()
+    def set_statistics(self, mean: torch.Tensor, var: torch.Tensor) -> None:
+        self.mean.copy_(mean)
+        self.var.copy_(var)
+        self._refresh()
+
     def _load_from_state_dict(self, *args, **kwargs) -> None:
         super()._load_from_state_dict(*args, **kwargs)
         self._refresh()
