@@ -24,6 +24,7 @@ from .graphs import strongly_connected_components
 from .parser import ParseResult, parse
 from .source import SourceFile, Span
 from .suggest import did_you_mean, variable_lookalike
+from .type_inference import infer_derived_types
 
 OPTION_PARTS = ("actor", "critic", "terminator")
 OPTION_KEYWORDS = ("hidden", "checkpoint", "frozen")
@@ -476,19 +477,11 @@ class _Checker:
 
     def infer_derived_types(self) -> None:
         """Give each derived predicate's arguments the types its rules' bodies imply."""
-        changed = True
-        while changed:
-            changed = False
-            for rule in self.program.rules:
-                info = self.predicates[rule.head.predicate]
-                if info.kind != "derived":
-                    continue
-                variable_types = self.variable_types(rule)
-                for position, arg in enumerate(rule.head.args[: info.arity]):
-                    inferred = self.term_type(arg, variable_types)
-                    if inferred is not None and info.types[position] is None:
-                        info.types[position] = inferred
-                        changed = True
+        derived = frozenset(n for n, info in self.predicates.items() if info.kind == "derived")
+        known = {name: tuple(info.types) for name, info in self.predicates.items()}
+        inferred = infer_derived_types(self.program.rules, known, derived, self.constant_types)
+        for name, types in inferred.items():
+            self.predicates[name].types = list(types)
 
     def check_inferred_types(self) -> None:
         for info in self.predicates.values():

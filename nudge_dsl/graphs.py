@@ -14,6 +14,7 @@ def strongly_connected_components(edges: Mapping[str, Iterable[str]]) -> dict[st
     stack: list[str] = []
     on_stack: set[str] = set()
     counter = itertools.count()
+    components = itertools.count()
     nodes = sorted(set(edges) | {b for bodies in edges.values() for b in bodies})
     for root in nodes:
         if root in index:
@@ -42,7 +43,7 @@ def strongly_connected_components(edges: Mapping[str, Iterable[str]]) -> dict[st
                 parent = work[-1][0]
                 low[parent] = min(low[parent], low[node])
             if low[node] == index[node]:
-                number = len(set(component.values()))
+                number = next(components)
                 while True:
                     member = stack.pop()
                     on_stack.discard(member)
