@@ -33,6 +33,7 @@ CODES: dict[str, Code] = {
         Code("E004", Severity.ERROR, "missing full stop"),
         Code("E005", Severity.ERROR, "invalid escape or number"),
         Code("E006", Severity.ERROR, "malformed NUDGE rule-set line"),
+        Code("E007", Severity.ERROR, "file is not UTF-8"),
         Code("E101", Severity.ERROR, "undefined predicate"),
         Code("E102", Severity.ERROR, "arity mismatch"),
         Code("E103", Severity.ERROR, "type mismatch makes the rule dead"),

@@ -70,11 +70,14 @@ class ParseResult:
 @functools.cache
 def _lark() -> Lark:
     grammar = resources.files("nudge_dsl").joinpath("grammar.lark").read_text("utf-8")
-    return Lark(grammar, parser="lalr", lexer="basic", start=["clause", "token_stream"])
+    # cache=True keeps the built LALR tables in the temp folder: `nudge check` starts in ms
+    return Lark(grammar, parser="lalr", lexer="basic", start=["clause", "token_stream"], cache=True)
 
 
 def parse(source: SourceFile) -> ParseResult:
     """Parse a whole file, collecting every syntax diagnostic instead of stopping at one."""
+    if source.undecodable:
+        return ParseResult(ast.Program((), ()), (_not_utf8(source),), frozenset())
     tokens = list(_lark().lex(source.text, dont_ignore=True))
     comments = tuple(
         ast.Comment(tok.value.rstrip(), _token_span(tok))
@@ -90,6 +93,20 @@ def parse(source: SourceFile) -> ParseResult:
         ast.Program(tuple(clauses), comments),
         tuple(diagnostics),
         frozenset(clause_parser.unparsed_names),
+    )
+
+
+def _not_utf8(source: SourceFile) -> Diagnostic:
+    """One diagnostic for a file that is not UTF-8, at its first bad byte: the root cause."""
+    offset, byte = source.undecodable[0]
+    count = len(source.undecodable)
+    others = f" ({count} such bytes in the file)" if count > 1 else ""
+    return Diagnostic(
+        source,
+        source.span_at(offset),
+        "E007",
+        f"byte 0x{byte:02x} is not UTF-8{others}; nothing else was checked",
+        "save the file as UTF-8, e.g. `iconv -f latin1 -t utf-8 FILE`",
     )
 
 

@@ -40,17 +40,51 @@ class Span:
         )
 
 
+BOM = "\ufeff"
+
+
 @dataclass(frozen=True)
 class SourceFile:
-    """The text of a rule file and the name diagnostics call it by."""
+    """The text of a rule file and the name diagnostics call it by.
+
+    A UTF-8 byte-order mark is kept apart from the text (`bom`), so that no diagnostic
+    points at an invisible character and a rewrite puts it back. Bytes that are not UTF-8
+    read as U+FFFD and are listed in `undecodable` as (offset in the text, the byte).
+    """
 
     name: str
     text: str
+    bom: bool = False
+    undecodable: tuple[tuple[int, int], ...] = ()
 
     @classmethod
     def read(cls, path: str | Path) -> SourceFile:
         path = Path(path)
-        return cls(str(path), path.read_text(encoding="utf-8", errors="replace"))
+        return cls.decode(str(path), path.read_bytes())
+
+    @classmethod
+    def decode(cls, name: str, raw: bytes) -> SourceFile:
+        bom = raw.startswith(BOM.encode("utf-8"))
+        body = raw[3:] if bom else raw
+        try:
+            return cls(name, body.decode("utf-8"), bom)
+        except UnicodeDecodeError:
+            pass
+        text, undecodable, start = [], [], 0
+        while start < len(body):  # decode piece by piece to find where each bad byte lands
+            try:
+                text.append(body[start:].decode("utf-8"))
+                break
+            except UnicodeDecodeError as error:
+                text.append(body[start : start + error.start].decode("utf-8"))
+                undecodable.append((sum(map(len, text)), body[start + error.start]))
+                text.append("\ufffd")
+                start += error.start + 1
+        return cls(name, "".join(text), bom, tuple(undecodable))
+
+    def encode(self, text: str) -> bytes:
+        """`text` as this file's bytes: UTF-8, with the byte-order mark if it had one."""
+        return (BOM if self.bom else "").encode("utf-8") + text.encode("utf-8")
 
     @property
     def directory(self) -> Path:

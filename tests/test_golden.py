@@ -61,5 +61,6 @@ def test_golden_corpus_covers_every_code() -> None:
     for path in GOLDEN.glob("*.pl"):
         expected, _ = split_header(path.read_text())
         seen |= {line.split("[", 1)[1].split("]", 1)[0] for line in expected if "[" in line}
-    untested = set(CODES) - seen - {"E006"}  # E006 concerns NUDGE files: tests/test_nudge_import.py
+    # E006 concerns NUDGE files (test_nudge_import.py); E007 bytes a golden text cannot hold
+    untested = set(CODES) - seen - {"E006", "E007"}  # (test_source.py, test_cli_dependability.py)
     assert not untested, f"no golden file shows {sorted(untested)}"

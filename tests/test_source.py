@@ -1,0 +1,35 @@
+"""Reading rule files as bytes: UTF-8 with or without a byte-order mark, and what is not."""
+
+from __future__ import annotations
+
+from hypothesis import given
+from hypothesis import strategies as st
+
+from nudge_dsl.parser import parse
+from nudge_dsl.source import SourceFile
+
+
+def test_every_bad_byte_is_listed_where_it_lands_in_the_text() -> None:
+    source = SourceFile.decode("x.pl", b"% caf\xe9\nq(a) :- p(a).\xff\xfe\n")
+    assert source.text == "% caf\ufffd\nq(a) :- p(a).\ufffd\ufffd\n"
+    assert source.undecodable == ((5, 0xE9), (20, 0xFF), (21, 0xFE))
+    (diagnostic,) = parse(source).diagnostics
+    assert diagnostic.headline == (
+        "x.pl:1:6: error[E007]: byte 0xe9 is not UTF-8 (3 such bytes in the file); "
+        "nothing else was checked"
+    )
+
+
+def test_a_byte_order_mark_is_kept_apart_and_written_back() -> None:
+    source = SourceFile.decode("x.pl", b"\xef\xbb\xbfa.\n")
+    assert (source.text, source.bom, parse(source).diagnostics) == ("a.\n", True, ())
+    assert source.encode("b.\n") == b"\xef\xbb\xbfb.\n"
+
+
+@given(st.text())
+def test_utf8_text_round_trips_byte_for_byte(text: str) -> None:
+    raw = text.encode("utf-8", "surrogatepass")
+    source = SourceFile.decode("x.pl", raw)
+    if source.undecodable:  # lone surrogates are not UTF-8
+        return
+    assert source.encode(source.text) == raw
