@@ -358,8 +358,16 @@ def _build_clause(tree: Tree, parser: _ClauseParser) -> ast.Clause | None:
 
 
 def _tree_span(tree: Tree) -> Span:
-    tokens = list(tree.scan_values(lambda value: isinstance(value, Token)))
-    return _token_span(tokens[0]).to(_token_span(tokens[-1]))
+    return _token_span(_edge_token(tree, last=False)).to(_token_span(_edge_token(tree, last=True)))
+
+
+def _edge_token(tree: Tree, last: bool) -> Token | None:
+    """The first (or last) token under `tree`, without visiting the rest of it."""
+    for child in reversed(tree.children) if last else tree.children:
+        found = child if isinstance(child, Token) else _edge_token(child, last)
+        if found is not None:
+            return found
+    return None
 
 
 def _subtrees(tree: Tree, data: str) -> list[Tree]:
