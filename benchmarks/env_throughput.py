@@ -16,7 +16,7 @@ import time
 import gymnasium as gym
 import numpy as np
 
-import nudge_dsl.envs  # noqa: F401
+import nudge_dsl.envs.registration  # noqa: F401  (registers the environments)
 from nudge_dsl.envs.meetingroom.env import MeetingRoom
 from nudge_dsl.envs.meetingroom.vector import MeetingRoomVector
 

@@ -11,6 +11,8 @@ import math
 import re
 from dataclasses import dataclass
 
+from nudge_dsl.errors import UserError
+
 from .grounding import AtomTable, group_literals, head_assignments
 from .ir import Rule, TypedProgram
 from .tensorize import LayerPlan, plan_layers
@@ -20,7 +22,7 @@ FLOAT_BYTES = 4  # float32
 _UNITS = {"": 1, "k": 2**10, "m": 2**20, "g": 2**30, "t": 2**40}
 
 
-class MemoryBudgetError(ValueError):
+class MemoryBudgetError(UserError, ValueError):
     """The program would need more memory than `--max-memory` allows."""
 
 

@@ -9,11 +9,13 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from nudge_dsl.errors import UserError
+
 from .grounding import AtomTable
 from .ir import Predicate, TypedProgram
 
 
-class ValuationError(ValueError):
+class ValuationError(UserError, ValueError):
     """A valuation function returned something unusable; the message says what and where."""
 
 

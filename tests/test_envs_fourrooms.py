@@ -10,7 +10,7 @@ import pytest
 import torch
 from gymnasium.utils.env_checker import check_env
 
-import nudge_dsl.envs  # noqa: F401
+import nudge_dsl.envs.registration  # noqa: F401  (registers the environments)
 from nudge_dsl.checks import check_source
 from nudge_dsl.compiler import compile_file
 from nudge_dsl.envs.fourrooms import valuations as v

@@ -12,7 +12,7 @@ import pytest
 import torch
 from gymnasium.utils.env_checker import check_env
 
-import nudge_dsl.envs  # noqa: F401  (registers the environments)
+import nudge_dsl.envs.registration  # noqa: F401  (registers the environments)
 from nudge_dsl.envs.meetingroom import valuations as v
 from nudge_dsl.envs.meetingroom.env import MeetingRoom
 from nudge_dsl.envs.meetingroom.vector import MeetingRoomVector

@@ -8,18 +8,28 @@ Rooms are the constants of the rule file's `room` type, in the order `nw, ne, se
 
 from __future__ import annotations
 
-import torch
+import functools
+from typing import TYPE_CHECKING
 
 from .layout import LAYOUT, ROOM_MASKS
 
-_MASKS = torch.from_numpy(ROOM_MASKS).float()  # (4, 13, 13)
+if TYPE_CHECKING:
+    import torch
+
+
+@functools.cache
+def _masks() -> torch.Tensor:
+    """(4, 13, 13) room masks, made on first use: `nudge check` never imports torch."""
+    import torch
+
+    return torch.from_numpy(ROOM_MASKS).float()
 
 
 def _rooms_at(xy: torch.Tensor) -> torch.Tensor:
     """(B, 4): which rooms each cell lies in."""
     x = xy[:, 0].long().clamp(0, 12)
     y = xy[:, 1].long().clamp(0, 12)
-    return _MASKS[:, y, x].T
+    return _masks()[:, y, x].T
 
 
 def in_room(obs: torch.Tensor, agent: torch.Tensor, room: torch.Tensor) -> torch.Tensor:

@@ -7,15 +7,18 @@ Deltas are target − position and y grows southward, as in the reference.
 
 from __future__ import annotations
 
-import torch
+from typing import TYPE_CHECKING
 
 from .observation import LAYOUT
+
+if TYPE_CHECKING:  # tensor methods only at run time: `nudge check` never imports torch
+    import torch
 
 _BUILDING, _FLOOR, _X, _Y = range(4)
 
 
 def _truth(condition: torch.Tensor) -> torch.Tensor:
-    return condition.to(torch.float32)
+    return condition.float()
 
 
 def _target(obs: torch.Tensor, axis: int) -> torch.Tensor:

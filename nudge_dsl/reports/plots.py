@@ -17,12 +17,13 @@ import numpy as np
 import torch
 
 from nudge_dsl.environments import GridProbe
+from nudge_dsl.errors import UserError
 from nudge_dsl.training.session import Session
 
 Z_95 = 1.96
 
 
-class PlotError(RuntimeError):
+class PlotError(UserError, RuntimeError):
     """A plot cannot be drawn; the message says what to install or which run lacks data."""
 
 

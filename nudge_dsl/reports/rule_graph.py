@@ -19,6 +19,7 @@ from rich.tree import Tree
 
 from nudge_dsl import ast
 from nudge_dsl.compiler import TypedProgram
+from nudge_dsl.errors import UserError
 
 KINDS = ("source", "valuation", "derived", "rule", "option", "action", "env_action")
 
@@ -49,7 +50,7 @@ class RuleGraph:
         return next(n for n in self.nodes if n.id == node_id)
 
 
-class GraphRenderError(RuntimeError):
+class GraphRenderError(UserError, RuntimeError):
     """The graph cannot be drawn as asked; the message says what to install or change."""
 
 

@@ -12,6 +12,7 @@ from torch import nn
 
 from nudge_dsl import ast
 from nudge_dsl.compiler import CompileOptions, TensorProgram, TypedProgram
+from nudge_dsl.errors import UserError
 
 from .networks import OptionMLPs, RunningNorm, mlp
 from .policies import LogicPolicy, NeuralPolicy
@@ -28,7 +29,7 @@ def sample(log_probs: torch.Tensor) -> torch.Tensor:
     return torch.searchsorted(cumulative, uniform, right=True).squeeze(1)
 
 
-class AgentError(ValueError):
+class AgentError(UserError, ValueError):
     """The rule file declares an agent the trainer cannot build; the message says why."""
 
 

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import torch
 
+from nudge_dsl.errors import UserError
 from nudge_dsl.runtime.agent import Agent, sample
 from nudge_dsl.runtime.hierarchy import Hierarchy
 from nudge_dsl.runtime.networks import RunningNorm
@@ -27,7 +28,7 @@ from .config import TrainConfig
 from .flat import PackedParameters
 
 
-class TrainingError(RuntimeError):
+class TrainingError(UserError, RuntimeError):
     """Training cannot go on (a NaN loss, say); the message says where and what was kept."""
 
 

@@ -1,0 +1,192 @@
+"""Commands that read rule files: check, lint, fmt, import-nudge, compile.
+
+All but `compile` run without torch (a test holds them to it).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from enum import Enum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from nudge_dsl.diagnostics import render_json, render_text
+
+from .base import FormatOption, OutputFormat, RuleFile, RuleFiles, command, fail, user_errors
+
+
+def _report(files: list[Path], warnings: bool, output: OutputFormat) -> None:
+    from nudge_dsl.checks import check_files
+
+    diagnostics = check_files([str(f) for f in files], warnings=warnings)
+    render = render_json if output is OutputFormat.json else render_text
+    typer.echo(render(diagnostics, len(files)))
+    raise typer.Exit(1 if diagnostics else 0)
+
+
+@command(example="nudge check rules/meetingroom.pl")
+def check(files: RuleFiles, output: FormatOption = OutputFormat.text) -> None:
+    """Report the errors in rule files (syntax, undefined names, types, bindings).
+
+    Exit status: 0 when clean, 1 when there are errors, 2 for a usage error.
+    """
+    _report(files, warnings=False, output=output)
+
+
+@command(example="nudge lint rules/meetingroom_flat.pl --format json")
+def lint(files: RuleFiles, output: FormatOption = OutputFormat.text) -> None:
+    """Report errors and warnings (singletons, duplicates, unused or underived names).
+
+    Exit status: 0 when there is nothing to report, 1 otherwise, 2 for a usage error.
+    """
+    _report(files, warnings=True, output=output)
+
+
+@command(example="nudge fmt --check rules/*.pl")
+def fmt(
+    files: RuleFiles,
+    check_only: Annotated[
+        bool, typer.Option("--check", help="Exit 1 if a file is not formatted; change nothing.")
+    ] = False,
+    write: Annotated[bool, typer.Option("--write", help="Rewrite the files in place.")] = False,
+) -> None:
+    """Print rule files in the canonical layout, keeping their comments.
+
+    A file with syntax errors, or one that is not UTF-8, is never rewritten.
+    """
+    from nudge_dsl.formatter import format_source
+    from nudge_dsl.source import SourceFile
+
+    if check_only and write:
+        raise typer.BadParameter("choose one of --check and --write")
+    status = 0
+    for path in files:
+        source = SourceFile.read(path)
+        result = format_source(source)
+        if result.text is None:
+            typer.echo(render_text(list(result.diagnostics), 1), err=True)
+            status = 1
+        elif check_only:
+            if result.text != source.text:
+                typer.echo(f"would reformat {path}")
+                status = 1
+        elif write:
+            if result.text != source.text:
+                _replace(path, source.encode(result.text))
+                typer.echo(f"reformatted {path}")
+        else:
+            sys.stdout.write(result.text)
+    if check_only and status == 0:
+        typer.echo(f"{len(files)} file{'s' if len(files) != 1 else ''} already formatted")
+    raise typer.Exit(status)
+
+
+def _replace(path: Path, data: bytes) -> None:
+    """Write beside the file, then rename over it: a crash leaves the old file whole."""
+    temporary = path.with_name(f".{path.name}.nudge-fmt")
+    try:
+        temporary.write_bytes(data)
+        temporary.replace(path)
+    except OSError as error:
+        temporary.unlink(missing_ok=True)
+        fail(f"cannot rewrite {path}: {error.strerror}")
+
+
+@command("import-nudge", example="nudge import-nudge examples/nudge_rulesets/meetingroom_flat")
+def import_nudge_command(
+    directory: Annotated[
+        Path,
+        typer.Argument(
+            exists=True, file_okay=False, metavar="DIR", help="A NUDGE rule-set folder."
+        ),
+    ],
+    env: Annotated[
+        str | None, typer.Option(help="The environment the rule set is for (maps action heads).")
+    ] = None,
+    valuations: Annotated[
+        str | None,
+        typer.Option(help="Module holding the valuation functions, if not the environment's."),
+    ] = None,
+    output: Annotated[
+        Path | None, typer.Option("-o", "--output", help="Write here instead of stdout.")
+    ] = None,
+) -> None:
+    """Convert a NUDGE five-file rule set (consts, preds, neural_preds, clauses, bk) to one file.
+
+    Then run `nudge lint` on the result: it reports what NUDGE silently ignored.
+    """
+    from nudge_dsl.environments import find_environment
+    from nudge_dsl.nudge_import import import_nudge
+
+    info = None
+    if env is not None:
+        info = find_environment(env).info
+        if info is None:
+            raise typer.BadParameter(f"unknown environment `{env}`", param_hint="--env")
+    result = import_nudge(directory, info, env, valuations)
+    if result.diagnostics:
+        typer.echo(render_text(list(result.diagnostics), len(result.diagnostics)), err=True)
+    if result.text is None:
+        raise typer.Exit(1)
+    if output is None:
+        sys.stdout.write(result.text)
+    else:
+        try:
+            output.write_text(result.text, encoding="utf-8")
+        except OSError as error:
+            fail(f"cannot write {output}: {error.strerror}")
+        typer.echo(f"wrote {output}", err=True)
+    raise typer.Exit(1 if result.diagnostics else 0)
+
+
+class Semantics(str, Enum):
+    default = "default"
+    nsfr = "nsfr"
+
+
+@command("compile", example="nudge compile rules/meetingroom.pl --stats")
+def compile_command(
+    file: RuleFile,
+    stats: Annotated[
+        bool, typer.Option("--stats", help="Print the cost report (counted before compiling).")
+    ] = False,
+    max_memory: Annotated[
+        str | None,
+        typer.Option(metavar="SIZE", help="Refuse a program estimated above this, e.g. `2GiB`."),
+    ] = None,
+    batch_size: Annotated[
+        int, typer.Option(min=1, metavar="B", help="Batch size for the estimate.")
+    ] = 1024,
+    semantics: Annotated[Semantics, typer.Option(help="`default`, or NSFR's numbers.")] = (
+        Semantics.default
+    ),
+) -> None:
+    """Compile a rule file into its sparse tensor program and report what it costs.
+
+    Exit status: 0 when it compiles within budget, 1 otherwise, 2 for a usage error.
+    """
+    from nudge_dsl import compiler
+    from nudge_dsl.compiler.cost import check_budget
+    from nudge_dsl.compiler.cost import render as render_cost
+    from nudge_dsl.compiler.reasoner import compiled_summary
+
+    budget = None
+    if max_memory is not None:
+        try:
+            budget = compiler.parse_size(max_memory)
+        except ValueError as error:
+            raise typer.BadParameter(str(error), param_hint="--max-memory") from None
+    with user_errors():
+        program = compiler.lower_file(str(file))
+        report = compiler.estimate(program, semantics.value)
+        if stats:
+            typer.echo(render_cost(report, batch_size))
+        if budget is not None:
+            check_budget(report, budget, batch_size)
+        start = time.perf_counter()
+        compiled = compiler.compile_program(program, semantics=semantics.value)
+    elapsed = (time.perf_counter() - start) * 1000
+    typer.echo(compiled_summary(compiled, file, elapsed))

@@ -1,0 +1,193 @@
+"""Commands that train: `train` (and `--resume`) and `pretrain`."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from enum import Enum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from .base import RuleFile, Threads, command, user_errors
+
+
+class MetaKind(str, Enum):
+    logic = "logic"
+    neural = "neural"
+
+
+@command(example="nudge train rules/meetingroom.pl --steps 300000 --envs 32 --seed 1")
+def train(
+    file: Annotated[
+        Path | None,
+        typer.Argument(
+            exists=True, dir_okay=False, readable=True, metavar="FILE", help="The rule file."
+        ),
+    ] = None,
+    steps: Annotated[
+        int | None, typer.Option(min=1, metavar="N", help="Environment steps in all.")
+    ] = None,
+    envs: Annotated[int | None, typer.Option(min=1, metavar="N", help="Parallel environments.")] = (
+        None
+    ),
+    seed: Annotated[int | None, typer.Option(min=0, metavar="S", help="Random seed.")] = None,
+    threads: Threads = None,
+    device: Annotated[
+        str, typer.Option(help="`cpu` (or `auto`, which is the CPU: CUDA training is not built).")
+    ] = "cpu",
+    out: Annotated[
+        Path | None, typer.Option(metavar="DIR", help="Folder for run directories [runs].")
+    ] = None,
+    config: Annotated[
+        Path | None,
+        typer.Option(exists=True, dir_okay=False, metavar="FILE", help="A TOML config file."),
+    ] = None,
+    meta: Annotated[
+        MetaKind | None, typer.Option(help="`logic`, or `neural` for the neural baselines.")
+    ] = None,
+    setting: Annotated[
+        list[str] | None,
+        typer.Option("--set", metavar="KEY=VALUE", help="Override one setting: `option.clip=0.2`."),
+    ] = None,
+    resume: Annotated[
+        Path | None,
+        typer.Option(file_okay=False, metavar="RUN_DIR", help="Continue this run directory."),
+    ] = None,
+    eval_episodes: Annotated[
+        int,
+        typer.Option(min=0, metavar="N", help="Evaluate on this many fresh episodes at the end."),
+    ] = 0,
+) -> None:
+    """Train the agent a rule file declares with option-PPO; print the learned rules.
+
+    A run directory keeps the resolved config, the rule file, metrics.csv and the
+    latest and best checkpoints (every 10 updates and every 30 s); `--resume RUN_DIR`
+    continues from the latest.
+    """
+    from nudge_dsl.training import config as configuration
+    from nudge_dsl.training import session as sessions
+
+    if (file is None) == (resume is None):
+        raise typer.BadParameter("give a rule file, or --resume RUN_DIR (not both)")
+    if device not in ("auto", "cpu"):
+        raise typer.BadParameter(
+            f"`{device}`: training runs on the CPU only for now; use --device cpu",
+            param_hint="--device",
+        )
+    with user_errors():
+        if resume is not None:
+            run = sessions.resume(resume, steps, threads)
+        else:
+            overrides = dict(_split_setting(item) for item in setting or [])
+            chosen = configuration.load(
+                config,
+                overrides,
+                total_steps=steps,
+                num_envs=envs,
+                seed=seed,
+                threads=threads,
+                device="cpu",
+                meta=meta.value if meta else None,
+            )
+            run = sessions.create(file, chosen, out, configuration.environment_table(config))
+        typer.echo(f"run directory: {run.directory.resolve()}")
+        planned = run.config.updates * run.config.steps_per_update
+        if planned != run.config.total_steps:
+            typer.echo(
+                f"note: training {run.config.updates:,} updates of "
+                f"{run.config.steps_per_update:,} steps = {planned:,} steps "
+                f"(asked for {run.config.total_steps:,})"
+            )
+        with _progress(run.trainer.steps, planned) as show:
+            sessions.train(run, show)
+        if run.config.meta == "logic":
+            typer.echo(sessions.learned_rules(run))
+        if eval_episodes:
+            typer.echo(f"evaluation: {sessions.evaluate_run(run, eval_episodes)}")
+            typer.echo(f"evaluation: {sessions.evaluate_run(run, eval_episodes, greedy=True)}")
+    typer.echo(f"run directory: {run.directory.resolve()}")
+
+
+def _split_setting(item: str) -> tuple[str, str]:
+    key, equals, value = item.partition("=")
+    if not equals:
+        raise typer.BadParameter(f"`{item}` is not `key=value`", param_hint="--set")
+    return key.strip(), value.strip()
+
+
+def status_text(row: dict) -> str:
+    """One update's figures; `–` where no episode has ended yet."""
+    lengths = " ".join(
+        f"{k[7:]}={v:.1f}" for k, v in row.items() if k.startswith("length_") and v == v
+    )
+    figures = (
+        f"{row['steps_per_s']:,.0f} steps/s  return {_figure(row['return'], '{:.2f}')}  "
+        f"success {_figure(row['success'], '{:.0%}')}"
+    )
+    return f"{figures}  {lengths}".rstrip()
+
+
+def _figure(value: float, pattern: str) -> str:
+    return "–" if math.isnan(value) else pattern.format(value)
+
+
+@contextmanager
+def _progress(done: int, total: int) -> Iterator[Callable[[dict], None]]:
+    """A live bar on a terminal; elsewhere (a log, a pipe) a whole line every 10 s."""
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    console = Console()
+    if not console.is_terminal:
+        last = [0.0]
+
+        def log(row: dict) -> None:
+            now = time.monotonic()
+            if now - last[0] >= 10 or row["steps"] >= total:
+                last[0] = now
+                typer.echo(f"{row['steps']:,}/{total:,} steps  {status_text(row)}")
+
+        yield log
+        return
+    columns = (
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        TextColumn("{task.completed:,.0f}/{task.total:,.0f} steps"),
+        TextColumn("{task.fields[status]}"),
+        TimeRemainingColumn(),
+    )
+    with Progress(*columns, console=console, transient=False) as progress:
+        task = progress.add_task("training", total=total, completed=done, status="")
+        yield lambda row: progress.update(task, completed=row["steps"], status=status_text(row))
+
+
+@command(example="nudge pretrain rules/meetingroom.pl --option to_target -o to_target.pt")
+def pretrain(
+    file: RuleFile,
+    option: Annotated[str, typer.Option(help="The option to pretrain.")],
+    goal: Annotated[str, typer.Option(help="The sub-task: the env's `goal` keyword.")] = "target",
+    steps: Annotated[int, typer.Option(min=1, metavar="N", help="Environment steps.")] = 300_000,
+    floors: Annotated[
+        int | None,
+        typer.Option(
+            min=1, metavar="N", help="Floors in the sub-task world, for envs with floors [1]."
+        ),
+    ] = None,
+    seed: Annotated[int, typer.Option(min=0, metavar="S", help="Random seed.")] = 0,
+    threads: Threads = None,
+    output: Annotated[
+        Path, typer.Option("-o", "--output", metavar="FILE", help="Checkpoint to write.")
+    ] = Path("pretrained/option.pt"),
+) -> None:
+    """Train one option alone on its sub-task and save a checkpoint for `checkpoint = ...`."""
+    from nudge_dsl.training import pretraining
+
+    with user_errors():
+        result = pretraining.pretrain(
+            file, option, goal, steps, floors, seed, output.resolve(), threads or 1
+        )
+    typer.echo(result)
