@@ -30,7 +30,8 @@ class Frame:
 
 @torch.no_grad()
 def episode(session: Session, seed: int, explain_decisions: bool = False) -> Iterator[Frame]:
-    """Run one episode with the trained agent (sampling, as in training)."""
+    """Run one episode with the trained agent (sampling, as in training, seeded by `seed`)."""
+    torch.manual_seed(seed)
     agent, program = session.trainer.agent, session.program
     env = make_env(program, session.env_keywords, render_mode="ansi")
     actions = program.environment.actions

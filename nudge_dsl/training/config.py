@@ -8,8 +8,10 @@ from pathlib import Path
 
 import tomllib
 
+from nudge_dsl.errors import UserError
 
-class ConfigError(ValueError):
+
+class ConfigError(UserError, ValueError):
     """A configuration value or file is wrong; the message names it."""
 
 
@@ -45,6 +47,8 @@ class TrainConfig:
     device: str = "cpu"
     meta: str = "logic"  # or "neural": the neural baselines over the same choices
     checkpoint_every: int = 10  # updates
+    checkpoint_seconds: float = 30.0  # and at least this often, so a kill loses little
+    threads: int = 1  # torch intra-op threads: tiny networks lose to contention with more
 
     def __post_init__(self) -> None:
         problems = []
@@ -56,6 +60,12 @@ class TrainConfig:
             problems.append("gamma must lie in (0, 1] and gae_lambda in [0, 1]")
         if self.meta not in ("logic", "neural"):
             problems.append("meta must be `logic` or `neural`")
+        if self.seed < 0:
+            problems.append(f"seed must be at least 0 (got {self.seed})")
+        if self.threads < 1:
+            problems.append(f"threads must be at least 1 (got {self.threads})")
+        if self.checkpoint_every < 1 or not self.checkpoint_seconds > 0:
+            problems.append("checkpoint_every must be at least 1 and checkpoint_seconds above 0")
         if self.device != "cpu":
             problems.append("device must be `cpu`: training on CUDA is not built yet")
         if problems:
@@ -74,12 +84,10 @@ def load(path: Path | None, overrides: dict[str, str] | None = None, **direct) -
     """Defaults, then a TOML file, then `key=value` overrides (`option.clip=0.2`)."""
     config = TrainConfig()
     if path is not None:
-        try:
-            data = tomllib.loads(path.read_text(encoding="utf-8"))
-        except (OSError, tomllib.TOMLDecodeError) as error:
-            raise ConfigError(f"{path}: {error}") from None
+        data = read_toml(path)
         data.pop("run", None)  # a run directory's own record, not a setting
-        data.pop("environment", None)  # read by `environment_table`
+        environment_keywords(data, path)  # checked here, read by `environment_table`
+        data.pop("environment", None)
         config = _apply(config, _flatten(data), str(path))
     config = _apply(config, dict(overrides or {}), "--set")
     return _apply(config, {k: v for k, v in direct.items() if v is not None}, "the command line")
@@ -89,12 +97,41 @@ def environment_table(path: Path | None) -> dict:
     """A config file's `[environment]` table: keywords that override the rule file's `env`."""
     if path is None:
         return {}
+    return environment_keywords(read_toml(path), path)
+
+
+def read_toml(path: Path) -> dict:
+    """A TOML file as data; ConfigError naming the file for unreadable, non-UTF-8 or bad TOML."""
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, tomllib.TOMLDecodeError) as error:
-        raise ConfigError(f"{path}: {error}") from None
+        raw = path.read_bytes()
+    except OSError as error:
+        raise ConfigError(f"{path}: cannot read it ({error.strerror})") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        line = raw.count(b"\n", 0, error.start) + 1
+        raise ConfigError(
+            f"{path}:{line}: byte 0x{raw[error.start]:02x} is not UTF-8; save the file as UTF-8"
+        ) from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise ConfigError(f"{path}: not valid TOML ({error})") from None
+
+
+def environment_keywords(data: dict, path: Path) -> dict:
+    """The `[environment]` table of parsed config data, lists as tuples."""
     table = data.get("environment", {})
+    if not isinstance(table, dict):
+        raise ConfigError(
+            f"{path}: `environment` must be a table of env keywords, e.g. "
+            f"`[environment]` then `n_floors = 2`; got {_describe(table)}"
+        )
     return {k: tuple(v) if isinstance(v, list) else v for k, v in table.items()}
+
+
+def _describe(value) -> str:
+    return f"the {type(value).__name__} {value!r}"
 
 
 def _flatten(data: dict, prefix: str = "") -> dict:

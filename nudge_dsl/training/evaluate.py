@@ -92,7 +92,13 @@ def evaluate(
     chooser: Chooser | None = None,
     watch: Watcher | None = None,
 ) -> Evaluation:
-    """`env` is a vector env of `episodes` environments."""
+    """`env` is a vector env of `episodes` environments; `seed` seeds them and the sampling."""
+    with torch.random.fork_rng(devices=[]):  # the caller's random stream is left as it was
+        torch.manual_seed(seed)
+        return _evaluate(agent, env, episodes, seed, greedy, chooser, watch)
+
+
+def _evaluate(agent, env, episodes, seed, greedy, chooser, watch) -> Evaluation:
     obs = torch.as_tensor(env.reset(seed=seed)[0])
     n, k = episodes, len(agent.spec.options)
     hierarchy = Hierarchy(agent, n) if k else None

@@ -19,19 +19,36 @@ from nudge_dsl.runtime.agent import Agent, AgentError, AgentSpec, describe, save
 
 from .config import TrainConfig
 from .optionppo import OptionPPO, run
-from .session import SessionError, environment_keywords, make_vector_env
+from .session import SessionError, environment_keywords, make_vector_env, require_environment
 
 
 def pretrain(
-    rule_file: Path, option: str, goal: str, steps: int, floors: int, seed: int, output: Path
+    rule_file: Path,
+    option: str,
+    goal: str,
+    steps: int,
+    floors: int | None,
+    seed: int,
+    output: Path,
+    threads: int = 1,
 ) -> str:
+    torch.set_num_threads(threads)
     program = lower_file(str(rule_file))
-    keywords = environment_keywords(program, {"goal": goal, "n_floors": floors})
-    config = TrainConfig(total_steps=steps, meta="neural", seed=seed)
+    require_environment(program)
+    keywords = environment_keywords(program, _sub_task(program, rule_file, goal, floors))
+    try:
+        config = TrainConfig(total_steps=steps, meta="neural", seed=seed, threads=threads)
+    except ValueError as error:
+        raise SessionError(str(error)) from None
     # the option's own hyperparameters, but a half-life of half the run: the joint-training
     # 10% would leave a solo run at a 2^-10 learning rate for most of its budget
     config = replace(config, meta_neural=replace(config.option, half_life=0.5))
-    env = make_vector_env(program, config.num_envs, keywords)
+    try:
+        env = make_vector_env(program, config.num_envs, keywords)
+    except (ValueError, TypeError) as error:
+        raise SessionError(
+            f"{rule_file}: environment `{program.environment.name}` refused {keywords}: {error}"
+        ) from None
     size = int(env.single_observation_space.shape[0])
     try:
         full = describe(program, "logic", size)
@@ -75,6 +92,22 @@ def pretrain(
         f"pretrained `{option}` on goal={goal} for {trainer.steps:,} steps; "
         f"recent success {success:.0%}; wrote {output}"
     )
+
+
+def _sub_task(program, rule_file: Path, goal: str, floors: int | None) -> dict:
+    """The keywords that make the sub-task: `goal`, and `n_floors` where the env has one."""
+    info = program.environment
+    if info.keyword("goal") is None:
+        raise SessionError(
+            f"{rule_file}: environment `{info.name}` has no `goal` keyword, so `nudge pretrain` "
+            "cannot set up a sub-task in it; train the option inside the whole task instead"
+        )
+    keywords = {"goal": goal}
+    if info.keyword("n_floors") is not None:
+        keywords["n_floors"] = 1 if floors is None else floors
+    elif floors is not None:
+        raise SessionError(f"{rule_file}: environment `{info.name}` has no floors; drop --floors")
+    return keywords
 
 
 def _copy_into_option(flat: Agent, whole: Agent, index: int) -> None:

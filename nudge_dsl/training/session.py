@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 import shutil
 import time
 from collections.abc import Callable
@@ -20,9 +21,11 @@ import gymnasium as gym
 import numpy as np
 import torch
 
-import nudge_dsl.envs  # noqa: F401  (registers the environments)
+import nudge_dsl.envs.registration  # noqa: F401  (registers the environments)
 from nudge_dsl import ast
-from nudge_dsl.compiler import CompileOptions, TypedProgram, lower_file
+from nudge_dsl.compiler import CompileError, CompileOptions, TypedProgram, lower_file
+from nudge_dsl.diagnostics import Diagnostic
+from nudge_dsl.errors import UserError
 from nudge_dsl.runtime.agent import Agent, AgentError, describe
 
 from . import config as configuration
@@ -35,7 +38,7 @@ AGENT_FORMATS = (2, 3)  # formats whose agent weights load as they are (eval, ru
 BEST_WINDOW = 200  # episodes behind the success that picks `best.pt`: one update's few are noise
 
 
-class SessionError(RuntimeError):
+class SessionError(UserError, RuntimeError):
     """A run cannot start or resume; the message names the file at fault."""
 
 
@@ -77,6 +80,24 @@ def _plain(value):
     return getattr(value, "value", value)
 
 
+def require_environment(program: TypedProgram) -> None:
+    """Training needs an environment: a located E111 for a rule file that declares none."""
+    if program.environment is not None:
+        return
+    source = program.source
+    raise CompileError(
+        (
+            Diagnostic(
+                source,
+                source.span_at(0, 0),
+                "E111",
+                "the rule file declares no environment to train in",
+                "declare one at the top, e.g. `:- env meetingroom with n_floors = 4.`",
+            ),
+        )
+    )
+
+
 def make_vector_env(program, count: int, keywords: dict):
     info = program.environment
     if info.gym_id is None and info.factory is not None:  # a class named in the rule file
@@ -103,12 +124,14 @@ def build(
     rule_file: Path, config: TrainConfig, directory: Path, env_overrides=None, resuming=False
 ) -> Session:
     """Check and compile the rule file, build the agent and the environments."""
+    torch.set_num_threads(config.threads)
     try:
         program = lower_file(str(rule_file))
     except Exception as error:
         if hasattr(error, "diagnostics"):
             raise
         raise SessionError(str(error)) from None
+    require_environment(program)
     keywords = environment_keywords(program, env_overrides)
     try:
         env = make_vector_env(program, config.num_envs, keywords)
@@ -131,6 +154,7 @@ def create(rule_file: Path, config: TrainConfig, out: Path | None, env_overrides
     name = f"{rule_file.stem}-{config.meta}-seed{config.seed}-{time.strftime('%Y%m%d-%H%M%S')}"
     directory = (out or Path("runs")) / name
     session = build(rule_file, config, directory, env_overrides)  # bad input leaves no directory
+    session.trainer.start(config.seed)
     try:
         (directory / "checkpoints").mkdir(parents=True, exist_ok=False)
     except OSError as error:
@@ -153,7 +177,6 @@ def create(rule_file: Path, config: TrainConfig, out: Path | None, env_overrides
         + environment,
         encoding="utf-8",
     )
-    session.trainer.start(config.seed)
     return session
 
 
@@ -174,19 +197,19 @@ def companion_files(program: TypedProgram) -> list[Path]:
 
 def _read_run(directory: Path) -> tuple[Path, TrainConfig, dict]:
     """The rule file, resolved config and environment keywords a run directory keeps."""
-    import tomllib
-
     config_path = directory / "config.toml"
     rule_files = sorted(directory.glob("*.pl"))
     if not rule_files or not config_path.is_file():
         raise SessionError(f"{directory} is not a run directory (no rule file or config.toml)")
     try:
-        data = tomllib.loads(config_path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as error:
-        raise SessionError(f"{config_path}: not valid TOML ({error})") from None
-    named = data.pop("run", {}).get("rule_file")
+        data = configuration.read_toml(config_path)
+        env_keywords = configuration.environment_keywords(data, config_path)
+    except configuration.ConfigError as error:
+        raise SessionError(str(error)) from None
+    record = data.pop("run", {})
+    named = record.get("rule_file") if isinstance(record, dict) else None
     if named is not None:
-        rule_file = directory / named
+        rule_file = directory / str(named)
         if not rule_file.is_file():
             raise SessionError(f"{config_path} names the rule file {named}, which is missing")
     elif len(rule_files) > 1:
@@ -197,9 +220,7 @@ def _read_run(directory: Path) -> tuple[Path, TrainConfig, dict]:
         )
     else:
         rule_file = rule_files[0]
-    env_keywords = {
-        k: tuple(v) if isinstance(v, list) else v for k, v in data.pop("environment", {}).items()
-    }
+    data.pop("environment", None)
     try:
         config = configuration._apply(TrainConfig(), configuration._flatten(data), str(config_path))
     except configuration.ConfigError as error:
@@ -207,8 +228,10 @@ def _read_run(directory: Path) -> tuple[Path, TrainConfig, dict]:
     return rule_file, config, env_keywords
 
 
-def resume(directory: Path, total_steps: int | None = None) -> Session:
+def resume(directory: Path, total_steps: int | None = None, threads: int | None = None) -> Session:
     rule_file, config, env_keywords = _read_run(directory)
+    if threads is not None:
+        config = replace(config, threads=threads)
     latest = directory / "checkpoints" / "latest.pt"
     if not latest.is_file():
         raise SessionError(f"{directory}: no checkpoint to resume from ({latest} is missing)")
@@ -224,19 +247,56 @@ def resume(directory: Path, total_steps: int | None = None) -> Session:
 
 
 def _metric_rows(path: Path) -> list[dict]:
+    """Episodes and success of each logged update, for the best-success window."""
+    return [
+        {"episodes": _number(row, "episodes", path), "success": _number(row, "success", path)}
+        for row in _logged_rows(path)
+    ]
+
+
+def _logged_rows(path: Path) -> list[dict]:
+    """metrics.csv as rows with their line numbers; a row cut short by a kill is dropped."""
     if not path.is_file():
         return []
-    with path.open(encoding="utf-8", newline="") as handle:
-        return [
-            {"episodes": float(r["episodes"]), "success": float(r["success"] or "nan")}
-            for r in csv.DictReader(handle)
-        ]
+    lines = _read_text(path).splitlines(keepends=True)
+    if lines and not lines[-1].endswith("\n"):
+        lines.pop()  # the write a kill interrupted; that update reruns
+    if not lines:
+        return []
+    header = next(csv.reader(lines[:1]))
+    rows = []
+    for number, line in enumerate(lines[1:], start=2):
+        row = dict(zip(header, next(csv.reader([line]), []), strict=False))
+        row["__line__"] = number
+        _number(row, "update", path, integer=True)
+        rows.append(row)
+    return rows
+
+
+def _number(row: dict, column: str, path: Path, integer: bool = False) -> float:
+    text = row.get(column)
+    try:
+        if text == "" and not integer:
+            return math.nan
+        return int(text) if integer else float(text)
+    except (TypeError, ValueError):
+        raise SessionError(
+            f"{path}:{row['__line__']}: `{text}` in column `{column}` is not a number; "
+            "delete or mend that line"
+        ) from None
+
+
+def _read_text(path: Path) -> str:
+    try:
+        return path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as error:
+        raise SessionError(f"{path}: not UTF-8 ({error.reason}); delete or mend it") from None
 
 
 CHECKPOINTS = ("best", "latest")
 
 
-def open_run(directory: Path, checkpoint: str = "best") -> Session:
+def open_run(directory: Path, checkpoint: str = "best", threads: int | None = None) -> Session:
     """A finished or running run, its agent loaded from `best` or `latest`, for reading."""
     if checkpoint not in CHECKPOINTS:
         raise SessionError(f"unknown checkpoint `{checkpoint}`: use best or latest")
@@ -248,7 +308,8 @@ def open_run(directory: Path, checkpoint: str = "best") -> Session:
             f"{directory}: no `{checkpoint}` checkpoint ({path} is missing); "
             f"try --checkpoint {other}"
         )
-    session = build(rule_file, replace(config, num_envs=1), directory, env_keywords, True)
+    config = replace(config, num_envs=1, threads=threads or config.threads)
+    session = build(rule_file, config, directory, env_keywords, True)
     load_checkpoint(session, path, agent_only=True)
     return session
 
@@ -257,9 +318,12 @@ def _trim_metrics(path: Path, update: int) -> None:
     """Drop rows logged after the checkpoint (a kill between checkpoints): they rerun."""
     if not path.is_file():
         return
-    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
-    kept = lines[:1] + [line for line in lines[1:] if int(line.split(",", 1)[0]) <= update]
-    path.write_text("".join(kept), encoding="utf-8")
+    lines = _read_text(path).splitlines(keepends=True)
+    rows = _logged_rows(path)
+    kept = lines[:1] + [lines[r["__line__"] - 1] for r in rows if int(r["update"]) <= update]
+    temporary = path.with_suffix(".tmp")
+    temporary.write_text("".join(kept), encoding="utf-8")
+    temporary.replace(path)
 
 
 # --- checkpoints --------------------------------------------------------------------------
@@ -305,9 +369,32 @@ def checkpoint_state(session: Session) -> dict:
 def save_checkpoint(session: Session, name: str) -> Path:
     path = session.checkpoints / name
     temporary = path.with_suffix(".tmp")
-    torch.save(checkpoint_state(session), temporary)
-    temporary.replace(path)  # atomic: a crash never leaves half a checkpoint
+    with temporary.open("wb") as handle:
+        torch.save(checkpoint_state(session), handle)
+        handle.flush()
+        os.fsync(handle.fileno())  # on disk before the rename, so a crash keeps one whole file
+    temporary.replace(path)  # atomic: a kill never leaves half a checkpoint
     return path
+
+
+AGENT_PARTS = ("agent", "progress.steps")
+TRAINING_PARTS = (
+    *AGENT_PARTS,
+    *("optimizer", "reward_norm", "progress.update", "progress.best", "rollout", "env"),
+    "torch_rng",
+)
+
+
+def _require_parts(state: dict, path: Path, parts: tuple[str, ...]) -> None:
+    for part in parts:
+        node = state
+        for key in part.split("."):
+            node = node.get(key) if isinstance(node, dict) else None
+        if node is None:
+            raise SessionError(
+                f"{path} has no `{part}`: it is damaged or was not written by `nudge train`; "
+                "use the other checkpoint (--checkpoint) or start a new run"
+            )
 
 
 def load_checkpoint(session: Session, path: Path, agent_only: bool = False) -> None:
@@ -328,6 +415,7 @@ def load_checkpoint(session: Session, path: Path, agent_only: bool = False) -> N
                 "(`nudge eval`, `nudge rules`), but to train on, start a new run"
             )
         raise SessionError(f"{path} is not a nudge-dsl checkpoint of format {CHECKPOINT_FORMAT}")
+    _require_parts(state, path, AGENT_PARTS if agent_only else TRAINING_PARTS)
     trainer = session.trainer
     try:
         trainer.agent.load_state_dict(state["agent"])
@@ -383,6 +471,7 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
     metrics_path = session.directory / "metrics.csv"
     writer_state: dict = {}
     board = open_board(session.directory, session.trainer.steps)
+    last_saved = [time.monotonic()]
 
     def record(row: dict) -> None:
         rows.append(row)
@@ -399,8 +488,13 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
         if not math.isnan(success) and success > session.best_success:
             session.best_success = success
             save_checkpoint(session, "best.pt")
-        if session.trainer.update % session.config.checkpoint_every == 0:
+        now = time.monotonic()
+        every = session.config.checkpoint_every
+        if session.trainer.update % every == 0 or now - last_saved[0] >= (
+            session.config.checkpoint_seconds
+        ):
             save_checkpoint(session, "latest.pt")
+            last_saved[0] = now
         if on_update is not None:
             on_update(row)
 

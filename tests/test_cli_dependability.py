@@ -1,0 +1,238 @@
+"""Bad input on a user's machine: each case once printed a traceback, lost bytes or left a
+half-made run directory; now each is one line, a non-zero exit, and nothing left behind."""
+
+from __future__ import annotations
+
+import math
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+import torch
+from typer.testing import CliRunner
+
+from nudge_dsl.cli.app import app
+from nudge_dsl.cli.training_commands import status_text
+from nudge_dsl.training import session as sessions
+from nudge_dsl.training.config import load
+
+ROOT = Path(__file__).resolve().parent.parent
+MEETINGROOM = ROOT / "rules" / "meetingroom.pl"
+runner = CliRunner()
+
+
+def invoke(*args) -> tuple[int, str]:
+    result = runner.invoke(app, [str(a) for a in args])
+    assert result.exception is None or isinstance(result.exception, SystemExit), result.exception
+    assert "Traceback" not in result.output
+    return result.exit_code, result.output
+
+
+def fails(*args, phrase: str, code: int = 1) -> str:
+    status, output = invoke(*args)
+    assert status == code, output
+    assert phrase in output, output
+    return output
+
+
+def copy_of(run: Path, tmp_path: Path) -> Path:
+    copy = tmp_path / run.name
+    shutil.copytree(run, copy)
+    return copy
+
+
+# --- the six reproducers ------------------------------------------------------------------
+
+
+def test_a_negative_seed_is_refused_before_any_run_directory(tmp_path: Path) -> None:
+    fails("train", MEETINGROOM, "--seed", "-1", "--out", tmp_path, phrase="--seed", code=2)
+    config = tmp_path / "seed.toml"
+    config.write_text("seed = -1\n")
+    fails("train", MEETINGROOM, "--config", config, "--out", tmp_path, phrase="seed must be")
+    assert [p.name for p in tmp_path.iterdir()] == ["seed.toml"]
+
+
+def test_an_environment_setting_that_is_not_a_table(tmp_path: Path) -> None:
+    config = tmp_path / "e3.toml"
+    config.write_text("environment = 3\n")
+    fails(
+        "train", MEETINGROOM, "--config", config, "--out", tmp_path / "runs",
+        phrase="`environment` must be a table",
+    )  # fmt: skip
+    assert not (tmp_path / "runs").exists()
+
+
+def test_config_files_that_are_not_utf8(tmp_path: Path, trained_run: Path) -> None:
+    config = tmp_path / "latin1.toml"
+    config.write_bytes(b"# caf\xe9\nepochs = 6\n")
+    fails("train", MEETINGROOM, "--config", config, phrase="latin1.toml:1: byte 0xe9 is not UTF-8")
+    run = copy_of(trained_run, tmp_path / "copy")
+    (run / "config.toml").write_bytes((run / "config.toml").read_bytes() + b"# \xe9\n")
+    for command in (["eval", run, "--episodes", "2"], ["train", "--resume", run]):
+        fails(*command, phrase="config.toml:")
+
+
+@pytest.mark.parametrize("text", ["", ":- type t = [a].\np(a).\n"])
+def test_a_rule_file_without_an_environment_gets_a_located_e111(tmp_path: Path, text: str) -> None:
+    rule_file = tmp_path / "noenv.pl"
+    rule_file.write_text(text)
+    train = ["train", rule_file, "--out", tmp_path / "runs"]
+    for command in (train, ["pretrain", rule_file, "--option", "x"]):
+        output = fails(*command, phrase=f"{rule_file}:1:1: error[E111]")
+        assert "declare one at the top" in output
+    assert not (tmp_path / "runs").exists()
+
+
+def test_a_checkpoint_without_its_progress(tmp_path: Path, trained_run: Path) -> None:
+    run = copy_of(trained_run, tmp_path)
+    for name in ("latest.pt", "best.pt"):
+        path = run / "checkpoints" / name
+        state = torch.load(path, weights_only=True)
+        del state["progress"]
+        torch.save(state, path)
+    fails("eval", run, "--episodes", "2", phrase="has no `progress.steps`")
+    fails("train", "--resume", run, phrase="has no `progress.steps`")
+
+
+def test_a_junk_metrics_row_is_named_with_its_line(tmp_path: Path, trained_run: Path) -> None:
+    run = copy_of(trained_run, tmp_path)
+    metrics = run / "metrics.csv"
+    lines = metrics.read_text().splitlines(keepends=True)
+    metrics.write_text("".join([*lines[:2], "not-a-number,1\n", *lines[2:]]))
+    fails("train", "--resume", run, phrase="metrics.csv:3: `not-a-number` in column `update`")
+
+
+def test_a_metrics_row_cut_short_by_a_kill_is_dropped_on_resume(tmp_path: Path) -> None:
+    config = load(None, None, total_steps=1024, num_envs=8, checkpoint_every=1)
+    run = sessions.create(MEETINGROOM, config, tmp_path)
+    sessions.train(run)
+    metrics = run.directory / "metrics.csv"
+    with metrics.open("a") as handle:
+        handle.write("3,15")  # the write a SIGKILL interrupted
+    sessions.resume(run.directory, 1536)
+    assert metrics.read_text().endswith("\n") and "3,15" not in metrics.read_text()
+
+
+# --- encodings and fmt --------------------------------------------------------------------
+
+
+def test_a_latin1_rule_file_gets_e007_and_fmt_never_rewrites_it(tmp_path: Path) -> None:
+    path = tmp_path / "l1.pl"
+    original = b"% caf\xe9\nq(a):-p(a).\n"
+    path.write_bytes(original)
+    output = fails("check", path, phrase=f"{path}:1:6: error[E007]: byte 0xe9 is not UTF-8")
+    assert output.count("error[") == 1
+    fails("fmt", "--write", path, phrase="E007")
+    fails("fmt", "--check", path, phrase="E007")
+    assert path.read_bytes() == original
+
+
+def test_a_byte_order_mark_is_invisible_to_checks_and_kept_by_fmt(tmp_path: Path) -> None:
+    path = tmp_path / "bom.pl"
+    path.write_bytes(b"\xef\xbb\xbf" + MEETINGROOM.read_bytes())
+    assert invoke("check", path) == (0, "1 file checked: no problems\n")
+    messy = tmp_path / "messy.pl"
+    messy.write_bytes(b"\xef\xbb\xbfa(X):-b(X).\n")
+    assert invoke("fmt", "--write", messy)[0] == 0
+    assert messy.read_bytes() == b"\xef\xbb\xbfa(X) :- b(X).\n"
+
+
+# --- training: threads, checkpoints by time, the progress line ------------------------------
+
+
+def test_train_defaults_to_one_thread_and_records_it(tmp_path: Path) -> None:
+    torch.set_num_threads(2)
+    status, output = invoke(
+        "train", MEETINGROOM, "--steps", "1000", "--envs", "8", "--out", tmp_path
+    )
+    assert status == 0, output
+    assert torch.get_num_threads() == 1
+    (run,) = tmp_path.iterdir()
+    assert "threads = 1\n" in (run / "config.toml").read_text()
+    assert invoke("eval", run, "--episodes", "2", "--threads", "2")[0] == 0
+    assert torch.get_num_threads() == 2
+    torch.set_num_threads(1)
+
+
+def test_a_short_run_says_how_its_steps_round_and_where_it_is(tmp_path: Path) -> None:
+    status, output = invoke(
+        "train", MEETINGROOM, "--steps", "1000", "--envs", "8", "--out", tmp_path
+    )
+    assert status == 0, output
+    assert "note: training 1 updates of 512 steps = 512 steps (asked for 1,000)" in output
+    assert "512/512 steps" in output  # without a terminal: a whole line, not a cut bar
+    (run,) = tmp_path.iterdir()
+    assert output.rstrip().splitlines()[-1] == f"run directory: {run.resolve()}"
+    assert "nan" not in output
+
+
+def test_status_text_shows_a_dash_before_any_episode_ends() -> None:
+    row = {"steps_per_s": 1000.0, "return": math.nan, "success": math.nan}
+    assert status_text(row) == "1,000 steps/s  return –  success –"
+
+
+def test_checkpoints_are_written_by_time_as_well_as_by_updates(tmp_path: Path) -> None:
+    config = load(
+        None, None, total_steps=4096, num_envs=8, checkpoint_every=1000, checkpoint_seconds=1e-9
+    )
+    run = sessions.create(MEETINGROOM, config, tmp_path)
+
+    class Killed(Exception):
+        pass
+
+    def kill_after_two(row: dict) -> None:
+        if row["update"] == 2:
+            raise Killed
+
+    with pytest.raises(Killed):
+        sessions.train(run, kill_after_two)
+    saved = torch.load(run.checkpoints / "latest.pt", weights_only=True)
+    assert saved["progress"]["update"] == 2
+    assert not list(run.checkpoints.glob("*.tmp"))
+
+
+# --- seeding of sampling ------------------------------------------------------------------
+
+
+def test_play_seeds_its_sampling_from_seed(trained_run: Path) -> None:
+    from nudge_dsl.reports.episode import episode
+
+    run = sessions.open_run(trained_run, "latest")
+    next(episode(run, 7))
+    assert torch.initial_seed() == 7
+    first, again = (invoke("play", trained_run, "--seed", "4")[1] for _ in range(2))
+    assert first == again
+
+
+def test_eval_seeds_its_sampling_and_leaves_the_callers_stream(trained_run: Path) -> None:
+    run = sessions.open_run(trained_run, "latest")
+    torch.manual_seed(123)
+    expected = torch.rand(1)
+    torch.manual_seed(123)
+    results = [sessions.evaluate_run(run, 4, seed).as_dict() for seed in (5, 5)]
+    assert results[0] == results[1]
+    assert torch.rand(1) == expected
+
+
+# --- small things -------------------------------------------------------------------------
+
+
+def test_every_help_is_plain_and_its_example_paths_exist() -> None:
+    status, top = invoke("--help")
+    assert status == 0 and "--install-completion" in top
+    commands = re.findall(r"^  ([a-z-]+)  ", top.split("Commands:")[1], re.MULTILINE)
+    assert len(commands) == 13
+    for name in commands:
+        text = invoke(name, "--help")[1]
+        usage = text.splitlines()[0]
+        assert "{" not in usage and "<bool>" not in text, text
+        example = text.split("Example: ")[1].split()
+        for word in example[2:]:
+            if "/" in word and "..." not in word and "*" not in word and not word.startswith("-"):
+                assert (ROOT / word).exists(), f"{name}: {word}"
+
+
+def test_shell_completion_script_is_offered() -> None:
+    status, output = invoke("--show-completion", "bash")
+    assert status == 0 and "_NUDGE_COMPLETE" in output
