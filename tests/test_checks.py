@@ -2,10 +2,11 @@ from __future__ import annotations
 
 import re
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from conftest import SHIPPED_RULES
+from conftest import GOLDEN_RULES, SHIPPED_RULES
 from nudge_dsl.checks import check_files, check_source
 from nudge_dsl.environments import EnvironmentInfo, EnvironmentLookup
 from nudge_dsl.source import SourceFile
@@ -90,3 +91,12 @@ def test_reordering_rules_and_body_atoms_keeps_the_codes(order) -> None:
     text = HEADER + ':- valuation q(agent) = "m:f".\n'
     base = sorted(codes(text + "\n".join(rules)))
     assert sorted(codes(text + "\n".join(rules[i] for i in order))) == base
+
+
+@pytest.mark.parametrize("path", GOLDEN_RULES + SHIPPED_RULES, ids=lambda p: p.name)
+def test_skipping_the_lints_finds_the_same_errors(path) -> None:
+    source = SourceFile.read(path)
+    with_lints = check_source(source)
+    without = check_source(source, lints=False)
+    assert without.errors == with_lints.errors
+    assert all(d.is_error or d.code == "W205" for d in without.diagnostics)

@@ -1,0 +1,413 @@
+"""Checks of the declarations: the environment, types, valuations, actions and options."""
+
+from __future__ import annotations
+
+from nudge_dsl import ast, bindings
+from nudge_dsl.environments import (
+    EnvironmentInfo,
+    environment_from_reference,
+    known_environments,
+)
+from nudge_dsl.source import Span
+from nudge_dsl.suggest import did_you_mean, variable_lookalike
+
+from .state import OPTION_KEYWORDS, OPTION_PARTS, CheckerState, PredicateInfo
+from .wording import counted, known_list, with_article
+
+
+class DeclarationChecks(CheckerState):
+    """Collects what the declarations say into the symbol table, and checks each of them."""
+
+    def collect_environment(self) -> None:
+        for decl in self.program.of_kind(ast.EnvDecl):
+            if self.environment_decl is not None:
+                self.report(
+                    decl.span,
+                    "E106",
+                    "a second `env` declaration",
+                    f"it is declared on line {self.environment_decl.span.line}",
+                )
+                continue
+            self.environment_decl = decl
+            if decl.is_reference:
+                lookup = environment_from_reference(decl.name, self.source.directory)
+                if lookup.info is None:
+                    self.report(
+                        decl.name_span, "E111", f"environment `{decl.name}`: {lookup.problem}"
+                    )
+                    continue
+            else:
+                lookup = self.environments(decl.name)
+            if lookup.info is None:
+                problem = f" ({lookup.problem})" if lookup.problem else ""
+                known = known_environments()
+                hint = did_you_mean(decl.name, known) or (
+                    f"known environments: {', '.join(known)}" if known else None
+                )
+                self.report(
+                    decl.name_span, "E111", f"unknown environment `{decl.name}`{problem}", hint
+                )
+                continue
+            self.environment = lookup.info
+            self.check_env_keywords(decl, lookup.info)
+
+    def check_env_keywords(self, decl: ast.EnvDecl, info: EnvironmentInfo) -> None:
+        seen: set[str] = set()
+        for keyword in decl.keywords:
+            spec = info.keyword(keyword.name)
+            if keyword.name in seen:
+                self.report(keyword.span, "E116", f"keyword `{keyword.name}` given twice")
+            seen.add(keyword.name)
+            if spec is None:
+                self.report(
+                    keyword.span,
+                    "E116",
+                    f"`{info.name}` has no keyword `{keyword.name}`",
+                    did_you_mean(keyword.name, [k.name for k in info.keywords])
+                    or known_list("keywords", [k.name for k in info.keywords]),
+                )
+            elif not _value_has_kind(keyword.value, spec.kind):
+                self.report(
+                    keyword.value_span,
+                    "E116",
+                    f"`{keyword.name}` expects {_kind_name(spec.kind)}, "
+                    f"got {_describe_value(keyword.value)}",
+                    spec.description or None,
+                )
+
+    def collect_types(self) -> None:
+        for decl in self.program.of_kind(ast.TypeDecl):
+            if decl.name in self.types:
+                first = self.types[decl.name]
+                self.report(
+                    decl.name_span,
+                    "E106",
+                    f"type `{decl.name}` is declared twice",
+                    f"first declared on line {first.span.line}; merge the two lists",
+                )
+                continue
+            self.types[decl.name] = decl
+            if not decl.constants:
+                self.report(
+                    decl.name_span,
+                    "E119",
+                    f"type `{decl.name}` has no constants",
+                    "list its objects: `:- type enemy = [e1, e2].`",
+                )
+            for constant in decl.constants:
+                owner = self.constant_types.get(constant.name)
+                if owner is not None:
+                    self.report(
+                        constant.span,
+                        "E106",
+                        f"constant `{constant.name}` already belongs to type `{owner}`",
+                        "a constant belongs to exactly one type",
+                    )
+                    continue
+                self.constant_types[constant.name] = decl.name
+                if _looks_like_variable(constant):
+                    self.report_lookalike(constant)
+
+    def report_lookalike(self, constant: ast.Constant) -> None:
+        lookalike = variable_lookalike(constant.name)
+        self.report(
+            constant.span,
+            "W205",
+            f"constant `{constant.name}` looks like a variable",
+            f"variables start with an uppercase letter (`{lookalike}`); rename the constant "
+            "if a constant is meant",
+        )
+
+    def collect_declarations(self) -> None:
+        for decl in self.program.clauses:
+            if isinstance(decl, ast.ValuationDecl | ast.ActionDecl | ast.OptionDecl):
+                kind = {
+                    ast.ValuationDecl: "valuation",
+                    ast.ActionDecl: "action",
+                    ast.OptionDecl: "option",
+                }[type(decl)]
+                self.declare(decl.signature, kind, decl)
+                if isinstance(decl, ast.OptionDecl) and decl.signature.name not in self.options:
+                    self.options[decl.signature.name] = decl
+
+    def declare(self, signature: ast.Signature, kind: str, decl: ast.Declaration) -> None:
+        existing = self.predicates.get(signature.name)
+        if existing is not None:
+            self.report(
+                signature.name_span,
+                "E106",
+                f"`{signature.name}` is already declared as {with_article(existing.kind)} "
+                f"on line {existing.span.line}",
+                "each predicate is declared once",
+            )
+            return
+        types = [arg.value if arg.value in self.types else None for arg in signature.arg_types]
+        self.predicates[signature.name] = PredicateInfo(
+            signature.name, kind, signature.arity, signature.name_span, types, decl
+        )
+
+    def collect_derived_predicates(self) -> None:
+        for rule in self.program.rules:
+            head = rule.head
+            if head.predicate not in self.predicates:
+                self.predicates[head.predicate] = PredicateInfo(
+                    head.predicate, "derived", head.arity, head.name_span, [None] * head.arity
+                )
+
+    def check_signature_types(self) -> None:
+        for decl in self.declarations():
+            for arg in decl.signature.arg_types:
+                if arg.value not in self.types:
+                    self.report(
+                        arg.span,
+                        "E112",
+                        f"unknown type `{arg.value}`",
+                        did_you_mean(arg.value, self.types)
+                        or f"declare it: `:- type {arg.value} = [...]`.",
+                    )
+
+    def check_actions(self) -> None:
+        for decl in self.program.of_kind(ast.ActionDecl):
+            self.check_action_name(decl.action)
+
+    def check_action_name(self, action: ast.Name) -> bool:
+        """Report an action the environment lacks; True when the name is a known action."""
+        if self.environment is None:
+            if self.environment_decl is None:
+                self.report(
+                    action.span,
+                    "E111",
+                    f"action `{action.value}` needs an environment, and none is declared",
+                    "declare one first: `:- env meetingroom.`",
+                )
+            return False
+        if action.value in self.environment.actions:
+            return True
+        self.report(
+            action.span,
+            "E110",
+            f"`{self.environment.name}` has no action `{action.value}`",
+            did_you_mean(action.value, self.environment.actions)
+            or known_list("actions", self.environment.actions),
+        )
+        return False
+
+    def check_options(self) -> None:
+        for decl in self.options.values():
+            seen: set[str] = set()
+            for choice in decl.choices:
+                if choice.value in seen:
+                    self.report(choice.span, "E113", f"`{choice.value}` is listed twice")
+                seen.add(choice.value)
+                if choice.value in self.options:
+                    continue
+                if self.environment is not None and choice.value in self.environment.actions:
+                    continue
+                head = self.predicates.get(choice.value)
+                if head is not None and head.kind == "action":
+                    self.report(
+                        choice.span,
+                        "E113",
+                        f"`{choice.value}` is an action head; options choose over env actions "
+                        "or other options",
+                        f"name the env action `{head.declaration.action.value}`",
+                    )
+                    continue
+                if self.environment is None:
+                    if self.environment_decl is None:
+                        self.report(
+                            choice.span,
+                            "E111",
+                            f"`{choice.value}` is not an option, and without an environment "
+                            "it cannot be an action",
+                            "declare one first: `:- env meetingroom.`",
+                        )
+                    continue
+                candidates = [*self.options, *self.environment.actions]
+                self.report(
+                    choice.span,
+                    "E113",
+                    f"`{choice.value}` is neither an option nor an action of "
+                    f"`{self.environment.name}`",
+                    did_you_mean(choice.value, candidates)
+                    or known_list("actions", self.environment.actions),
+                )
+            self.check_option_keywords(decl)
+        self.check_option_cycles()
+
+    def check_option_keywords(self, decl: ast.OptionDecl) -> None:
+        seen: set[str] = set()
+        for keyword in decl.keywords:
+            if keyword.name in seen:
+                self.report(keyword.span, "E116", f"keyword `{keyword.name}` given twice")
+            seen.add(keyword.name)
+            problem = _option_keyword_problem(keyword)
+            if keyword.name not in OPTION_KEYWORDS:
+                self.report(
+                    keyword.span,
+                    "E116",
+                    f"options have no keyword `{keyword.name}`",
+                    did_you_mean(keyword.name, OPTION_KEYWORDS)
+                    or known_list("keywords", OPTION_KEYWORDS),
+                )
+            elif problem is not None:
+                message, hint = problem
+                self.report(keyword.value_span, "E116", message, hint)
+
+    def check_option_cycles(self) -> None:
+        children = {
+            name: [c.value for c in decl.choices if c.value in self.options]
+            for name, decl in self.options.items()
+        }
+        for name, decl in self.options.items():
+            path = _find_path(children, name, name)
+            if path is not None:
+                self.cyclic_options.update(path)
+            if path is not None and path[0] == min(path):
+                choice = next(c for c in decl.choices if c.value == path[1 % len(path)])
+                chain = " → ".join([*path, name])
+                self.report(
+                    choice.span,
+                    "E117",
+                    f"options choose over each other in a cycle: {chain}",
+                    "an option may choose only over lower-level options and actions",
+                )
+
+    def check_valuations(self) -> None:
+        module = self.environment.valuation_module if self.environment else None
+        for decl in self.program.of_kind(ast.ValuationDecl):
+            info = self.predicates.get(decl.signature.name)
+            if info is None or info.declaration is not decl:
+                continue
+            span = decl.binding_span if decl.binding is not None else decl.signature.name_span
+            name = decl.signature.name
+            if name in self.supplied_functions:
+                function = self.supplied_functions[name]
+                binding = bindings.Binding("<supplied>", getattr(function, "__name__", name), False)
+            else:
+                binding = bindings.parse_binding(decl.binding, name, module)
+                if binding is None:
+                    self.report_missing_valuation_module(decl, span)
+                    continue
+                resolution = bindings.resolve(binding, self.source.directory)
+                if resolution.function is None:
+                    self.report(
+                        span,
+                        "E108",
+                        f"valuation `{decl.signature.indicator}`: {resolution.problem}",
+                        resolution.hint,
+                    )
+                    continue
+                function = resolution.function
+            problem = bindings.arity_problem(function, decl.signature.arity)
+            if problem is None:
+                self.functions[name] = function
+            else:
+                self.report(
+                    span,
+                    "E109",
+                    f"`{binding.describe()}` {problem}, but `{decl.signature.indicator}` passes "
+                    f"{decl.signature.arity + 1}: the observation batch and "
+                    f"{counted(decl.signature.arity, 'argument')}",
+                    f"a valuation function takes the observation batch, then one argument per "
+                    f"predicate argument: `def {binding.function}(obs"
+                    + "".join(f", {t.value}" for t in decl.signature.arg_types)
+                    + ")`",
+                )
+
+    def report_missing_valuation_module(self, decl: ast.ValuationDecl, span: Span) -> None:
+        if self.environment is not None:
+            message = (
+                f"`{self.environment.name}` has no valuation library to find "
+                f"`{decl.signature.name}` in"
+            )
+        elif self.environment_decl is not None:
+            return  # the unknown environment is already reported
+        else:
+            message = f"valuation `{decl.signature.name}` names no function and no environment"
+        self.report(
+            span,
+            "E108",
+            message,
+            'bind it: `= "package.module:function"` or `= "file.py"` next to the rule file',
+        )
+
+
+def _looks_like_variable(constant: ast.Constant) -> bool:
+    return variable_lookalike(constant.name) is not None
+
+
+def _value_has_kind(value: ast.Value, kind: type | tuple[type, ...]) -> bool:
+    kinds = kind if isinstance(kind, tuple) else (kind,)
+    if isinstance(value, bool):
+        return bool in kinds
+    if isinstance(value, int):
+        return int in kinds or float in kinds
+    if isinstance(value, ast.Name):
+        return str in kinds
+    return isinstance(value, kinds)
+
+
+def _kind_name(kind: type | tuple[type, ...]) -> str:
+    names = {
+        int: "an integer",
+        float: "a number",
+        bool: "`true` or `false`",
+        str: "a string",
+        tuple: "a list",
+    }
+    kinds = kind if isinstance(kind, tuple) else (kind,)
+    return " or ".join(names.get(k, k.__name__) for k in kinds)
+
+
+def _describe_value(value: ast.Value) -> str:
+    if isinstance(value, bool):
+        return f"`{str(value).lower()}`"
+    if isinstance(value, ast.Name):
+        return f"the name `{value.value}`"
+    if isinstance(value, tuple):
+        return "a list"
+    if isinstance(value, str):
+        return "a string"
+    return f"`{value}`"
+
+
+def _option_keyword_problem(keyword: ast.Keyword) -> tuple[str, str | None] | None:
+    value = keyword.value
+    if keyword.name == "hidden":
+        if not (
+            isinstance(value, tuple)
+            and value
+            and all(isinstance(v, int) and not isinstance(v, bool) and v > 0 for v in value)
+        ):
+            return "`hidden` expects a list of positive layer widths", "e.g. `hidden = [16, 16]`"
+    elif keyword.name == "checkpoint":
+        if not isinstance(value, str) or isinstance(value, ast.Name):
+            return "`checkpoint` expects a string path", 'e.g. `checkpoint = "to_target.pt"`'
+    elif keyword.name == "frozen":
+        parts = value if isinstance(value, tuple) else None
+        if isinstance(value, bool):
+            return None
+        if parts is None or not all(
+            isinstance(p, ast.Name) and p.value in OPTION_PARTS for p in parts
+        ):
+            return (
+                "`frozen` expects `true`, `false` or a list of parts",
+                f"the parts are {', '.join(OPTION_PARTS)}: e.g. `frozen = [actor, terminator]`",
+            )
+    return None
+
+
+def _find_path(children: dict[str, list[str]], start: str, goal: str) -> list[str] | None:
+    """A path of option names from `start` back to `goal`, if the options form a cycle."""
+    stack = [(start, [start])]
+    visited: set[str] = set()
+    while stack:
+        node, path = stack.pop()
+        for child in children.get(node, []):
+            if child == goal:
+                return path
+            if child not in visited:
+                visited.add(child)
+                stack.append((child, [*path, child]))
+    return None
