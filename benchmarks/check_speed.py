@@ -1,5 +1,5 @@
 """How fast `nudge check` answers: wall time of whole commands, as a person runs them, beside
-`ruff check` on a Python file of the project, median of N runs each, interleaved; then one
+`ruff check` on a Python package of the project, median of N runs each, interleaved; then one
 check of a 20,000-rule derived chain written top-down (the worst order for type inference).
 
     python benchmarks/check_speed.py [--runs 10] [--chain 20000]
@@ -46,7 +46,7 @@ def main() -> None:
     contenders = {
         "nudge check rules/meetingroom.pl": nudge("check", "rules/meetingroom.pl"),
         "nudge --help": nudge("--help"),
-        "ruff check nudge_dsl/checks.py": [ruff, "check", "--no-cache", "nudge_dsl/checks.py"],
+        "ruff check nudge_dsl/checks": [ruff, "check", "--no-cache", "nudge_dsl/checks"],
     }
     for command in contenders.values():
         wall(command)  # warm the disk cache (and lark's table cache) first
@@ -58,7 +58,7 @@ def main() -> None:
     for name, measured in times.items():
         print(f"{name:36s}{statistics.median(measured):10.3f}{min(measured):9.3f}")
     nudge_median = statistics.median(times["nudge check rules/meetingroom.pl"])
-    ruff_median = statistics.median(times["ruff check nudge_dsl/checks.py"])
+    ruff_median = statistics.median(times["ruff check nudge_dsl/checks"])
     print(f"nudge check / ruff check: {nudge_median / ruff_median:.1f}× (target: nudge ≤ 0.4 s)")
     with tempfile.TemporaryDirectory() as folder:
         chain = Path(folder) / "chain.pl"

@@ -6,6 +6,7 @@ imports what it needs when it runs, so that reading a rule file never imports to
 
 from __future__ import annotations
 
+import gc
 from typing import Annotated
 
 import typer
@@ -42,4 +43,6 @@ def main_options(
 
 
 def main() -> None:
+    # a rule file parses into many small objects that live to the end: collect less often
+    gc.set_threshold(100_000, 50, 100)
     app()

@@ -78,15 +78,13 @@ def parse(source: SourceFile) -> ParseResult:
     """Parse a whole file, collecting every syntax diagnostic instead of stopping at one."""
     if source.undecodable:
         return ParseResult(ast.Program((), ()), (_not_utf8(source),), frozenset())
-    tokens = list(_lark().lex(source.text, dont_ignore=True))
+    tokens = list(_lark().lex(source.text))
     comments = tuple(
         ast.Comment(tok.value.rstrip(), _token_span(tok))
         for tok in tokens
         if tok.type in _COMMENT_TERMINALS
     )
-    significant = [
-        tok for tok in tokens if tok.type not in _COMMENT_TERMINALS and tok.type != "WHITESPACE"
-    ]
+    significant = [tok for tok in tokens if tok.type not in _COMMENT_TERMINALS]
     clause_parser = _ClauseParser(source, significant)
     clauses, diagnostics = clause_parser.run()
     return ParseResult(
@@ -379,29 +377,37 @@ def _tokens(tree: Tree, *types: str) -> list[Token]:
 
 
 def _build_rule(tree: Tree, parser: _ClauseParser) -> ast.Rule:
-    weight, weight_span = None, ast.NO_SPAN
-    for weight_tree in _subtrees(tree, "weight"):
-        (token,) = weight_tree.children
-        weight, weight_span = _finite_number(token, parser), _token_span(token)
-    (head_tree,) = _subtrees(tree, "atom")
-    body = tuple(
-        _build_literal(literal)
-        for body_tree in _subtrees(tree, "body")
-        for literal in _subtrees(body_tree, "literal")
-    )
-    return ast.Rule(_build_atom(head_tree), body, weight, _tree_span(tree), weight_span)
+    weight, weight_span, head, body = None, ast.NO_SPAN, None, ()
+    for child in tree.children:  # one pass over the children: rules are most of a file
+        if isinstance(child, Token):
+            continue
+        if child.data == "atom":
+            head = _build_atom(child)
+        elif child.data == "body":
+            body = tuple(_build_literal(item) for item in child.children if isinstance(item, Tree))
+        elif child.data == "weight":
+            (token,) = child.children
+            weight, weight_span = _finite_number(token, parser), _token_span(token)
+    return ast.Rule(head, body, weight, _tree_span(tree), weight_span)
 
 
 def _build_literal(tree: Tree) -> ast.Literal:
-    negated = bool(_subtrees(tree, "negation"))
-    (atom_tree,) = _subtrees(tree, "atom")
-    return ast.Literal(_build_atom(atom_tree), negated, _tree_span(tree))
+    negated, atom = False, None
+    for child in tree.children:
+        if child.data == "negation":
+            negated = True
+        else:
+            atom = _build_atom(child)
+    return ast.Literal(atom, negated, _tree_span(tree))
 
 
 def _build_atom(tree: Tree) -> ast.Atom:
-    (name,) = _tokens(tree, "NAME")
-    args = tuple(_build_term(term) for term in _subtrees(tree, "term"))
-    return ast.Atom(name.value, args, _tree_span(tree), _token_span(name))
+    children = tree.children
+    name = children[0]
+    args = tuple(_build_term(child) for child in children[2:-1] if isinstance(child, Tree))
+    name_span = _token_span(name)
+    span = _token_span(children[-1]) if len(children) > 1 else name_span
+    return ast.Atom(name.value, args, name_span.to(span), name_span)
 
 
 def _build_term(tree: Tree) -> ast.Term:

@@ -4,11 +4,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 
-@dataclass(frozen=True, order=True)
-class Span:
-    """A half-open region of a source file; lines and columns count from 1."""
+class Span(NamedTuple):
+    """A half-open region of a source file; lines and columns count from 1.
+
+    A named tuple, not a dataclass: the parser makes one per token, and tuples are cheap.
+    """
 
     start_offset: int
     end_offset: int
