@@ -192,6 +192,24 @@ def test_checkpoints_are_written_by_time_as_well_as_by_updates(tmp_path: Path) -
     assert not list(run.checkpoints.glob("*.tmp"))
 
 
+def test_a_run_killed_before_its_first_periodic_checkpoint_resumes(tmp_path: Path) -> None:
+    config = load(None, None, total_steps=2048, num_envs=8, checkpoint_every=1000)
+    run = sessions.create(MEETINGROOM, config, tmp_path)
+
+    class Killed(Exception):
+        pass
+
+    def kill(row: dict) -> None:
+        raise Killed
+
+    with pytest.raises(Killed):
+        sessions.train(run, kill)
+    resumed = sessions.resume(run.directory)
+    assert resumed.trainer.update == 0
+    sessions.train(resumed)
+    assert resumed.trainer.steps == 2048
+
+
 # --- seeding of sampling ------------------------------------------------------------------
 
 

@@ -161,6 +161,19 @@ def create(rule_file: Path, config: TrainConfig, out: Path | None, env_overrides
         raise SessionError(
             f"cannot create the run directory {directory}: {error.strerror}"
         ) from None
+    try:
+        _fill_run_directory(session, rule_file, config)
+    except BaseException as error:
+        shutil.rmtree(directory, ignore_errors=True)  # a half-made run directory misleads
+        if isinstance(error, OSError):
+            raise SessionError(f"cannot fill the run directory {directory}: {error}") from None
+        raise
+    return session
+
+
+def _fill_run_directory(session: Session, rule_file: Path, config: TrainConfig) -> None:
+    """The rule file, the Python files it binds, and the resolved config.toml."""
+    directory = session.directory
     shutil.copy(rule_file, directory / rule_file.name)
     for companion in companion_files(session.program):  # so the run reads on its own
         target = directory / companion
@@ -177,7 +190,6 @@ def create(rule_file: Path, config: TrainConfig, out: Path | None, env_overrides
         + environment,
         encoding="utf-8",
     )
-    return session
 
 
 def companion_files(program: TypedProgram) -> list[Path]:
@@ -470,6 +482,8 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
     rows: list[dict] = []
     metrics_path = session.directory / "metrics.csv"
     writer_state: dict = {}
+    if not (session.checkpoints / "latest.pt").exists():  # resumable from its first moment
+        save_checkpoint(session, "latest.pt")
     board = open_board(session.directory, session.trainer.steps)
     last_saved = [time.monotonic()]
 
