@@ -16,6 +16,7 @@ import typer
 from typer.core import TyperArgument, TyperCommand
 
 from nudge_dsl.errors import UserError
+from nudge_dsl.training.config import MAX_SEED, MAX_THREADS
 
 
 class Command(TyperCommand):
@@ -88,27 +89,36 @@ Threads = Annotated[
     int | None,
     typer.Option(
         min=1,
+        max=MAX_THREADS,
         metavar="N",
         help="Torch threads (default 1: the networks are small; see docs/performance.md).",
     ),
 ]
 
 
-def fail(message: str) -> NoReturn:
-    typer.echo(f"error: {message}", err=True)
+def seed_option(default_help: str):
+    """A `--seed` that torch and gymnasium both accept."""
+    return typer.Option(min=0, max=MAX_SEED, metavar="S", help=default_help)
+
+
+def fail(message: str, err: bool = True) -> NoReturn:
+    typer.echo(f"error: {message}", err=err)
     raise typer.Exit(1)
 
 
 @contextlib.contextmanager
-def user_errors() -> Iterator[None]:
-    """Diagnostics for a rule file with errors, one line for any other bad input; exit 1."""
+def user_errors(err: bool = True) -> Iterator[None]:
+    """Diagnostics for a rule file with errors, one line for any other bad input; exit 1.
+
+    They go to stderr, or with `err=False` to stdout (where `check` prints its report).
+    """
     from nudge_dsl.compiler.ir import CompileError
     from nudge_dsl.diagnostics import render_text
 
     try:
         yield
     except CompileError as error:
-        typer.echo(render_text(list(error.diagnostics), 1), err=True)
+        typer.echo(render_text(list(error.diagnostics), 1), err=err)
         raise typer.Exit(1) from None
     except UserError as error:
-        fail(str(error))
+        fail(str(error), err)

@@ -19,12 +19,11 @@ from .base import (
     Threads,
     command,
     fail,
+    seed_option,
     user_errors,
 )
 
-EvalSeed = Annotated[
-    int, typer.Option(min=0, metavar="S", help="Seed of the episodes and of the agent's sampling.")
-]
+EvalSeed = Annotated[int, seed_option("Seed of the episodes and of the agent's sampling.")]
 
 
 def _open_run(directory: Path, checkpoint: Checkpoint, threads: int | None = None):
@@ -228,9 +227,7 @@ def plot(
         Path, typer.Option("-o", "--output", metavar="DIR", help="Folder for the PNG files.")
     ] = Path("plots"),
     checkpoint: CheckpointOption = Checkpoint.best,
-    seed: Annotated[
-        int, typer.Option(min=0, metavar="S", help="Seed of the world the heatmaps show.")
-    ] = 0,
+    seed: Annotated[int, seed_option("Seed of the world the heatmaps show.")] = 0,
 ) -> None:
     """Learning curves (bands over seeds), option and termination heatmaps, shares, lengths."""
     from nudge_dsl.reports.plots import plot_runs

@@ -5,6 +5,8 @@ All but `compile` run without torch (a test holds them to it).
 
 from __future__ import annotations
 
+import os
+import shutil
 import sys
 import time
 from enum import Enum
@@ -85,11 +87,25 @@ def fmt(
 
 
 def _replace(path: Path, data: bytes) -> None:
-    """Write beside the file, then rename over it: a crash leaves the old file whole."""
-    temporary = path.with_name(f".{path.name}.nudge-fmt")
+    """Write beside the file, then rename over it, so a crash leaves the old file whole.
+
+    A symbolic link is written through, and the file keeps its permissions.
+    """
+    target = path.resolve()
+    temporary = target.with_name(f".{target.name}.nudge-fmt")
     try:
-        temporary.write_bytes(data)
-        temporary.replace(path)
+        with temporary.open("wb") as handle:
+            handle.write(data)
+            handle.flush()
+            os.fsync(handle.fileno())
+        shutil.copymode(target, temporary)
+        temporary.replace(target)
+    except PermissionError:  # a folder we may not write in: rewrite the file itself
+        temporary.unlink(missing_ok=True)
+        try:
+            target.write_bytes(data)
+        except OSError as error:
+            fail(f"cannot rewrite {path}: {error.strerror}")
     except OSError as error:
         temporary.unlink(missing_ok=True)
         fail(f"cannot rewrite {path}: {error.strerror}")
@@ -179,7 +195,7 @@ def compile_command(
             budget = compiler.parse_size(max_memory)
         except ValueError as error:
             raise typer.BadParameter(str(error), param_hint="--max-memory") from None
-    with user_errors():
+    with user_errors(err=False):  # the report and its errors on one stream, as `check` does
         program = compiler.lower_file(str(file))
         report = compiler.estimate(program, semantics.value)
         if stats:

@@ -12,7 +12,7 @@ from typing import Annotated
 
 import typer
 
-from .base import RuleFile, Threads, command, user_errors
+from .base import RuleFile, Threads, command, seed_option, user_errors
 
 
 class MetaKind(str, Enum):
@@ -34,7 +34,7 @@ def train(
     envs: Annotated[int | None, typer.Option(min=1, metavar="N", help="Parallel environments.")] = (
         None
     ),
-    seed: Annotated[int | None, typer.Option(min=0, metavar="S", help="Random seed.")] = None,
+    seed: Annotated[int | None, seed_option("Random seed.")] = None,
     threads: Threads = None,
     device: Annotated[
         str, typer.Option(help="`cpu` (or `auto`, which is the CPU: CUDA training is not built).")
@@ -95,12 +95,12 @@ def train(
             )
             run = sessions.create(file, chosen, out, configuration.environment_table(config))
         typer.echo(f"run directory: {run.directory.resolve()}")
-        planned = run.config.updates * run.config.steps_per_update
+        per_update = run.config.rollout_length * run.config.num_envs
+        planned = run.config.updates * per_update
         if planned != run.config.total_steps:
             typer.echo(
-                f"note: training {run.config.updates:,} updates of "
-                f"{run.config.steps_per_update:,} steps = {planned:,} steps "
-                f"(asked for {run.config.total_steps:,})"
+                f"note: training {run.config.updates:,} updates of {per_update:,} steps "
+                f"= {planned:,} steps (asked for {run.config.total_steps:,})"
             )
         with _progress(run.trainer.steps, planned) as show:
             sessions.train(run, show)
@@ -177,7 +177,7 @@ def pretrain(
             min=1, metavar="N", help="Floors in the sub-task world, for envs with floors [1]."
         ),
     ] = None,
-    seed: Annotated[int, typer.Option(min=0, metavar="S", help="Random seed.")] = 0,
+    seed: Annotated[int, seed_option("Random seed.")] = 0,
     threads: Threads = None,
     output: Annotated[
         Path, typer.Option("-o", "--output", metavar="FILE", help="Checkpoint to write.")

@@ -8,11 +8,15 @@ clause behind it is still checked.
 from __future__ import annotations
 
 import functools
+import hashlib
 import math
+import os
 import re
 from dataclasses import dataclass
 from importlib import resources
+from pathlib import Path
 
+import lark
 from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedInput, UnexpectedToken
 
@@ -70,8 +74,27 @@ class ParseResult:
 @functools.cache
 def _lark() -> Lark:
     grammar = resources.files("nudge_dsl").joinpath("grammar.lark").read_text("utf-8")
-    # cache=True keeps the built LALR tables in the temp folder: `nudge check` starts in ms
-    return Lark(grammar, parser="lalr", lexer="basic", start=["clause", "token_stream"], cache=True)
+    start = ["clause", "token_stream"]
+    cache = _table_cache(grammar)  # the built LALR tables load ten times faster than they build
+    return Lark(grammar, parser="lalr", lexer="basic", start=start, cache=cache or False)
+
+
+def _table_cache(grammar: str) -> str | None:
+    """A cache file in a folder only this user can write, or None where there is none.
+
+    Lark unpickles the cache, so it must never live where another user could plant one.
+    """
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    folder = Path(base) / "nudge-dsl"
+    try:
+        folder.mkdir(mode=0o700, parents=True, exist_ok=True)
+        status = folder.stat()
+    except OSError:
+        return None
+    if status.st_uid != os.getuid() or status.st_mode & 0o022:
+        return None
+    key = hashlib.sha256(f"{lark.__version__}\n{grammar}".encode()).hexdigest()[:16]
+    return str(folder / f"grammar-{key}.lark-cache")
 
 
 def parse(source: SourceFile) -> ParseResult:

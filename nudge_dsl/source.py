@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
@@ -44,21 +45,24 @@ class Span(NamedTuple):
 
 
 BOM = "\ufeff"
+_ESCAPED_BYTE = re.compile("[\udc80-\udcff]")  # how `surrogateescape` keeps a bad byte
 
 
 @dataclass(frozen=True)
 class SourceFile:
     """The text of a rule file and the name diagnostics call it by.
 
-    A UTF-8 byte-order mark is kept apart from the text (`bom`), so that no diagnostic
-    points at an invisible character and a rewrite puts it back. Bytes that are not UTF-8
-    read as U+FFFD and are listed in `undecodable` as (offset in the text, the byte).
+    The text has `\n` line endings whatever the file used (`newline` remembers which), and
+    a UTF-8 byte-order mark is kept apart (`bom`), so that no diagnostic points at an
+    invisible character and a rewrite gives both back. Bytes that are not UTF-8 read as
+    U+FFFD and are listed in `undecodable` as (offset in the text, the byte).
     """
 
     name: str
     text: str
     bom: bool = False
     undecodable: tuple[tuple[int, int], ...] = ()
+    newline: str = "\n"
 
     @classmethod
     def read(cls, path: str | Path) -> SourceFile:
@@ -68,25 +72,20 @@ class SourceFile:
     @classmethod
     def decode(cls, name: str, raw: bytes) -> SourceFile:
         bom = raw.startswith(BOM.encode("utf-8"))
-        body = raw[3:] if bom else raw
-        try:
-            return cls(name, body.decode("utf-8"), bom)
-        except UnicodeDecodeError:
-            pass
-        text, undecodable, start = [], [], 0
-        while start < len(body):  # decode piece by piece to find where each bad byte lands
-            try:
-                text.append(body[start:].decode("utf-8"))
-                break
-            except UnicodeDecodeError as error:
-                text.append(body[start : start + error.start].decode("utf-8"))
-                undecodable.append((sum(map(len, text)), body[start + error.start]))
-                text.append("\ufffd")
-                start += error.start + 1
-        return cls(name, "".join(text), bom, tuple(undecodable))
+        text = (raw[3:] if bom else raw).decode("utf-8", "surrogateescape")
+        newline = "\r\n" if "\r\n" in text else "\r" if "\r" in text else "\n"
+        text = text.replace("\r\n", "\n").replace("\r", "\n")
+        undecodable = tuple(
+            (match.start(), ord(match.group()) - 0xDC00) for match in _ESCAPED_BYTE.finditer(text)
+        )
+        if undecodable:
+            text = _ESCAPED_BYTE.sub("\ufffd", text)
+        return cls(name, text, bom, undecodable, newline)
 
     def encode(self, text: str) -> bytes:
-        """`text` as this file's bytes: UTF-8, with the byte-order mark if it had one."""
+        """`text` as this file's bytes: UTF-8, its line endings, its byte-order mark if any."""
+        if self.newline != "\n":
+            text = text.replace("\n", self.newline)
         return (BOM if self.bom else "").encode("utf-8") + text.encode("utf-8")
 
     @property

@@ -49,8 +49,18 @@ def test_a_negative_seed_is_refused_before_any_run_directory(tmp_path: Path) -> 
     fails("train", MEETINGROOM, "--seed", "-1", "--out", tmp_path, phrase="--seed", code=2)
     config = tmp_path / "seed.toml"
     config.write_text("seed = -1\n")
-    fails("train", MEETINGROOM, "--config", config, "--out", tmp_path, phrase="seed must be")
+    fails("train", MEETINGROOM, "--config", config, "--out", tmp_path, phrase="seed must lie in")
     assert [p.name for p in tmp_path.iterdir()] == ["seed.toml"]
+
+
+def test_seeds_and_threads_beyond_what_torch_takes_are_usage_errors(tmp_path: Path) -> None:
+    for option, value in (("--seed", 2**64), ("--threads", 10**10)):
+        fails("train", MEETINGROOM, option, value, "--out", tmp_path, phrase=option, code=2)
+    fails("eval", tmp_path, "--seed", 2**64, phrase="--seed", code=2)
+    config = tmp_path / "bool.toml"
+    config.write_text("seed = true\n")
+    fails("train", MEETINGROOM, "--config", config, "--out", tmp_path, phrase="expected int")
+    assert [p.name for p in tmp_path.iterdir()] == ["bool.toml"]
 
 
 def test_an_environment_setting_that_is_not_a_table(tmp_path: Path) -> None:
@@ -93,6 +103,30 @@ def test_a_checkpoint_without_its_progress(tmp_path: Path, trained_run: Path) ->
         torch.save(state, path)
     fails("eval", run, "--episodes", "2", phrase="has no `progress.steps`")
     fails("train", "--resume", run, phrase="has no `progress.steps`")
+
+
+def test_a_damaged_checkpoint_is_one_line(tmp_path: Path, trained_run: Path) -> None:
+    run = copy_of(trained_run, tmp_path)
+    latest = run / "checkpoints" / "latest.pt"
+    state = torch.load(latest, weights_only=True)
+    del state["rollout"]["obs"]
+    state["progress"]["steps"] = "abc"
+    torch.save(state, latest)
+    fails("train", "--resume", run, phrase="latest.pt is damaged")
+    fails("rules", run, phrase="latest.pt is damaged")
+
+
+def test_metrics_rows_blank_short_or_cut_short(tmp_path: Path, trained_run: Path) -> None:
+    run = copy_of(trained_run, tmp_path)
+    metrics = run / "metrics.csv"
+    lines = metrics.read_text().splitlines(keepends=True)
+    metrics.write_text("".join([*lines[:2], "\n", *lines[2:], "\n"]))
+    assert len(sessions._logged_rows(metrics)) == len(lines) - 1
+    metrics.write_text("".join([*lines[:2], "1,512\n"]))
+    fails("train", "--resume", run, phrase="metrics.csv:3: 2 values where the header names")
+    metrics.write_text("update,ste")  # a kill while the header was written
+    sessions.resume(run, 4096)
+    assert metrics.read_text() == ""
 
 
 def test_a_junk_metrics_row_is_named_with_its_line(tmp_path: Path, trained_run: Path) -> None:
@@ -138,6 +172,32 @@ def test_a_byte_order_mark_is_invisible_to_checks_and_kept_by_fmt(tmp_path: Path
     assert messy.read_bytes() == b"\xef\xbb\xbfa(X) :- b(X).\n"
 
 
+def test_a_file_with_cr_line_endings_is_checked_line_by_line(tmp_path: Path) -> None:
+    path = tmp_path / "cr.pl"
+    path.write_bytes(b":- env meetingroom.\r% a comment\rp :- q.\r")
+    fails("check", path, phrase=f"{path}:3:6: error[E101]")
+
+
+def test_fmt_keeps_crlf_endings_links_and_permissions(tmp_path: Path) -> None:
+    crlf = tmp_path / "crlf.pl"
+    crlf.write_bytes(b"p :- q.\r\n")
+    assert invoke("fmt", "--check", crlf) == (0, "1 file already formatted\n")
+    real, link = tmp_path / "real.pl", tmp_path / "link.pl"
+    real.write_bytes(b"a(X):-b(X).\r\n")
+    real.chmod(0o640)
+    link.symlink_to(real)
+    assert invoke("fmt", "--write", link)[0] == 0
+    assert link.is_symlink() and real.read_bytes() == b"a(X) :- b(X).\r\n"
+    assert real.stat().st_mode & 0o777 == 0o640
+
+
+def test_compile_reports_a_bad_file_on_stdout_as_check_does(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.pl"
+    bad.write_text("p :- q.\n")
+    result = CliRunner().invoke(app, ["compile", str(bad)])
+    assert result.exit_code == 1 and "error[E101]" in result.stdout
+
+
 # --- training: threads, checkpoints by time, the progress line ------------------------------
 
 
@@ -153,6 +213,14 @@ def test_train_defaults_to_one_thread_and_records_it(tmp_path: Path) -> None:
     assert invoke("eval", run, "--episodes", "2", "--threads", "2")[0] == 0
     assert torch.get_num_threads() == 2
     torch.set_num_threads(1)
+
+
+def test_the_progress_counts_the_steps_that_really_run(tmp_path: Path) -> None:
+    status, output = invoke(
+        "train", MEETINGROOM, "--steps", "960", "--envs", "48", "--out", tmp_path
+    )
+    assert status == 0, output
+    assert "note:" not in output and "960/960 steps" in output
 
 
 def test_a_short_run_says_how_its_steps_round_and_where_it_is(tmp_path: Path) -> None:

@@ -36,9 +36,19 @@ print("HEAVY:", ",".join(heavy), "EXIT:", code)
     ids=lambda args: " ".join(args[:2]),
 )
 def test_reading_commands_import_neither_torch_nor_gymnasium(args: list[str]) -> None:
+    assert heavy_modules(args) == ""
+
+
+def test_checking_the_example_imports_only_what_its_own_files_import() -> None:
+    """Binding checks import the files a rule file names: here an env class on gymnasium."""
+    assert heavy_modules(["check", "examples/custom_env/corridor.pl"]) == "gymnasium"
+
+
+def heavy_modules(args: list[str]) -> str:
     completed = subprocess.run(
         [sys.executable, "-c", PROBE, *args], cwd=ROOT, capture_output=True, text=True, check=False
     )
     last = completed.stdout.strip().splitlines()[-1]
-    assert last.startswith("HEAVY:  EXIT:"), (last, completed.stderr)
+    assert last.startswith("HEAVY:") and " EXIT: " in last, (last, completed.stderr)
     assert last.split("EXIT: ")[1] in ("0", "1"), completed.stdout
+    return last.removeprefix("HEAVY: ").split(" EXIT:")[0].strip()

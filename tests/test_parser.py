@@ -110,3 +110,19 @@ def test_messages_never_mention_internal_names() -> None:
         for diagnostic in parse_text(text).diagnostics:
             assert "__" not in diagnostic.message and "$END" not in diagnostic.message
             assert diagnostic.message.islower() or diagnostic.message[0].islower()
+
+
+def test_parse_tables_are_cached_only_where_no_one_else_can_write(tmp_path, monkeypatch) -> None:
+    """Lark unpickles its cache: a file another user could plant must never be read."""
+    from nudge_dsl.parser import _table_cache
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "private"))
+    cache = _table_cache("grammar")
+    assert (
+        cache is not None and (tmp_path / "private" / "nudge-dsl").stat().st_mode & 0o777 == 0o700
+    )
+    shared = tmp_path / "shared"
+    (shared / "nudge-dsl").mkdir(parents=True)
+    (shared / "nudge-dsl").chmod(0o777)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(shared))
+    assert _table_cache("grammar") is None

@@ -33,3 +33,23 @@ def test_utf8_text_round_trips_byte_for_byte(text: str) -> None:
     if source.undecodable:  # lone surrogates are not UTF-8
         return
     assert source.encode(source.text) == raw
+
+
+def test_line_endings_read_as_newlines_and_are_written_back() -> None:
+    for newline in ("\r\n", "\r"):
+        raw = f":- env meetingroom.{newline}% a comment{newline}p :- q.{newline}".encode()
+        source = SourceFile.decode("x.pl", raw)
+        assert source.text == ":- env meetingroom.\n% a comment\np :- q.\n"
+        assert source.encode(source.text) == raw
+
+
+def test_decoding_many_bad_bytes_takes_linear_time() -> None:
+    import subprocess
+    import sys
+
+    code = (
+        "from nudge_dsl.source import SourceFile;"
+        "s = SourceFile.decode('x', b'% caf\\xe9 ' * 200_000);"
+        "assert len(s.undecodable) == 200_000 and s.undecodable[1] == (12, 0xE9)"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=60)

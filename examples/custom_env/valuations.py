@@ -1,7 +1,12 @@
 """Valuation functions for `corridor.pl`: each takes the observation batch and one
 index tensor per predicate argument, and returns truth values of shape (B,)."""
 
-import torch
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # tensor methods only: `nudge check` need not import torch
+    import torch
 
 
 def goal_left(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:

@@ -10,6 +10,9 @@ import tomllib
 
 from nudge_dsl.errors import UserError
 
+MAX_SEED = 2**63 - 1  # torch.manual_seed's limit
+MAX_THREADS = 1024
+
 
 class ConfigError(UserError, ValueError):
     """A configuration value or file is wrong; the message names it."""
@@ -60,10 +63,10 @@ class TrainConfig:
             problems.append("gamma must lie in (0, 1] and gae_lambda in [0, 1]")
         if self.meta not in ("logic", "neural"):
             problems.append("meta must be `logic` or `neural`")
-        if self.seed < 0:
-            problems.append(f"seed must be at least 0 (got {self.seed})")
-        if self.threads < 1:
-            problems.append(f"threads must be at least 1 (got {self.threads})")
+        if not 0 <= self.seed <= MAX_SEED:
+            problems.append(f"seed must lie in [0, 2**63 - 1] (got {self.seed})")
+        if not 1 <= self.threads <= MAX_THREADS:
+            problems.append(f"threads must lie in [1, {MAX_THREADS}] (got {self.threads})")
         if self.checkpoint_every < 1 or not self.checkpoint_seconds > 0:
             problems.append("checkpoint_every must be at least 1 and checkpoint_seconds above 0")
         if self.device != "cpu":
@@ -167,6 +170,8 @@ def _apply(config: TrainConfig, values: dict, origin: str) -> TrainConfig:
 
 
 def _coerce(value, kind: type):
+    if isinstance(value, bool) and kind is not bool:  # True is an int to Python, not to us
+        raise TypeError(f"expected {kind.__name__}, got {str(value).lower()}")
     if isinstance(value, str) and kind is not str:
         if kind is bool:
             if value.lower() not in ("true", "false"):

@@ -268,21 +268,34 @@ def _metric_rows(path: Path) -> list[dict]:
 
 def _logged_rows(path: Path) -> list[dict]:
     """metrics.csv as rows with their line numbers; a row cut short by a kill is dropped."""
-    if not path.is_file():
-        return []
-    lines = _read_text(path).splitlines(keepends=True)
-    if lines and not lines[-1].endswith("\n"):
-        lines.pop()  # the write a kill interrupted; that update reruns
+    lines = _metric_lines(path)
     if not lines:
         return []
     header = next(csv.reader(lines[:1]))
     rows = []
     for number, line in enumerate(lines[1:], start=2):
-        row = dict(zip(header, next(csv.reader([line]), []), strict=False))
-        row["__line__"] = number
+        if not line.strip():
+            continue
+        values = next(csv.reader([line]))
+        row = {**dict(zip(header, values, strict=False)), "__line__": number}
         _number(row, "update", path, integer=True)
+        if len(values) != len(header):
+            raise SessionError(
+                f"{path}:{number}: {len(values)} values where the header names {len(header)}; "
+                "delete or mend that line"
+            )
         rows.append(row)
     return rows
+
+
+def _metric_lines(path: Path) -> list[str]:
+    """The whole lines of metrics.csv; the last one is dropped when a kill cut it short."""
+    if not path.is_file():
+        return []
+    lines = _read_text(path).splitlines(keepends=True)
+    if lines and not lines[-1].endswith("\n"):
+        lines.pop()  # the write a kill interrupted; that update reruns
+    return lines
 
 
 def _number(row: dict, column: str, path: Path, integer: bool = False) -> float:
@@ -330,11 +343,11 @@ def _trim_metrics(path: Path, update: int) -> None:
     """Drop rows logged after the checkpoint (a kill between checkpoints): they rerun."""
     if not path.is_file():
         return
-    lines = _read_text(path).splitlines(keepends=True)
-    rows = _logged_rows(path)
-    kept = lines[:1] + [lines[r["__line__"] - 1] for r in rows if int(r["update"]) <= update]
+    lines = _metric_lines(path)
+    kept = [r for r in _logged_rows(path) if int(r["update"]) <= update]
+    text = "".join(lines[:1] + [lines[r["__line__"] - 1] for r in kept])
     temporary = path.with_suffix(".tmp")
-    temporary.write_text("".join(kept), encoding="utf-8")
+    temporary.write_text(text, encoding="utf-8")  # no header yet: the next row writes one
     temporary.replace(path)
 
 
@@ -440,6 +453,17 @@ def load_checkpoint(session: Session, path: Path, agent_only: bool = False) -> N
             f"{path} does not match the agent of {session.rule_file.name} ({detail}); "
             "was the rule file edited after training?"
         ) from None
+    try:
+        _restore_training_state(session, state, agent_only)
+    except (KeyError, TypeError, ValueError, AttributeError, IndexError, RuntimeError) as error:
+        raise SessionError(
+            f"{path} is damaged ({type(error).__name__}: {error}); "
+            "use the other checkpoint (--checkpoint) or start a new run"
+        ) from None
+
+
+def _restore_training_state(session: Session, state: dict, agent_only: bool) -> None:
+    trainer = session.trainer
     if agent_only:
         trainer.steps = int(state["progress"]["steps"])
         return
