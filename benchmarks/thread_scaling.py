@@ -9,28 +9,16 @@ is worth it.
 from __future__ import annotations
 
 import argparse
-import statistics
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from compile_scaling import rule_file
+from compile_scaling import rule_file, timed
 
 from nudge_dsl.compiler import compile_file
-
-
-def median_seconds(step, repeats: int) -> float:
-    step()
-    samples = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        step()
-        samples.append(time.perf_counter() - start)
-    return statistics.median(samples)
 
 
 def mlp_step(hidden: int, batch: int):
@@ -85,9 +73,9 @@ def main() -> None:
         print(f"{'case':48s}{'1 thread':>11s}{f'{args.threads} threads':>11s}  speed-up")
         for label, step in cases:
             torch.set_num_threads(1)
-            one = median_seconds(step, args.repeats)
+            one = timed(step, args.repeats)
             torch.set_num_threads(args.threads)
-            many = median_seconds(step, args.repeats)
+            many = timed(step, args.repeats)
             print(f"{label:48s}{one * 1e3:9.2f}ms{many * 1e3:9.2f}ms  {one / many:6.2f}×")
     torch.set_num_threads(1)
 

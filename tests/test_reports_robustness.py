@@ -4,6 +4,7 @@ errors for bad input (found by review; each case once printed a traceback or was
 from __future__ import annotations
 
 import shutil
+import time
 from pathlib import Path
 
 import numpy as np
@@ -121,6 +122,7 @@ def test_tensorboard_has_no_duplicates_after_resume(tmp_path: Path) -> None:
 
     with pytest.raises(Killed):
         sessions.train(run, kill_after_three)
+    time.sleep(1.1)  # event files are named by the second they open and read in name order
     sessions.train(sessions.resume(run.directory))
     events = EventAccumulator(str(run.directory / "tensorboard"))
     events.Reload()

@@ -43,12 +43,7 @@ def pretrain(
     # the option's own hyperparameters, but a half-life of half the run: the joint-training
     # 10% would leave a solo run at a 2^-10 learning rate for most of its budget
     config = replace(config, meta_neural=replace(config.option, half_life=0.5))
-    try:
-        env = make_vector_env(program, config.num_envs, keywords)
-    except (ValueError, TypeError) as error:
-        raise SessionError(
-            f"{rule_file}: environment `{program.environment.name}` refused {keywords}: {error}"
-        ) from None
+    env = make_vector_env(program, config.num_envs, keywords)
     size = int(env.single_observation_space.shape[0])
     try:
         full = describe(program, "logic", size)

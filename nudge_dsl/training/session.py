@@ -99,14 +99,22 @@ def require_environment(program: TypedProgram) -> None:
 
 
 def make_vector_env(program, count: int, keywords: dict):
+    """`count` environments of the rule file's kind; SessionError when they refuse keywords."""
     info = program.environment
-    if info.gym_id is None and info.factory is not None:  # a class named in the rule file
-        factory = info.factory
-        return gym.vector.SyncVectorEnv([lambda: factory(**keywords) for _ in range(count)])
-    if info.gym_id is None:
-        raise SessionError(f"{program.source.name}: environment `{info.name}` has no gymnasium id")
-    mode = "vector_entry_point" if gym.spec(info.gym_id).vector_entry_point else "sync"
-    return gym.make_vec(info.gym_id, num_envs=count, vectorization_mode=mode, **keywords)
+    try:
+        if info.gym_id is None and info.factory is not None:  # a class named in the rule file
+            factory = info.factory
+            return gym.vector.SyncVectorEnv([lambda: factory(**keywords) for _ in range(count)])
+        if info.gym_id is None:
+            raise SessionError(
+                f"{program.source.name}: environment `{info.name}` has no gymnasium id"
+            )
+        mode = "vector_entry_point" if gym.spec(info.gym_id).vector_entry_point else "sync"
+        return gym.make_vec(info.gym_id, num_envs=count, vectorization_mode=mode, **keywords)
+    except (ValueError, TypeError) as error:
+        raise SessionError(
+            f"{program.source.name}: environment `{info.name}` refused {keywords}: {error}"
+        ) from None
 
 
 def make_env(program, keywords: dict, render_mode: str | None = None):
@@ -133,12 +141,7 @@ def build(
         raise SessionError(str(error)) from None
     require_environment(program)
     keywords = environment_keywords(program, env_overrides)
-    try:
-        env = make_vector_env(program, config.num_envs, keywords)
-    except (ValueError, TypeError) as error:
-        raise SessionError(
-            f"{rule_file}: environment `{program.environment.name}` refused {keywords}: {error}"
-        ) from None
+    env = make_vector_env(program, config.num_envs, keywords)
     size = int(np.prod(env.single_observation_space.shape))
     torch.manual_seed(config.seed)  # before the agent, so its initial weights are seeded too
     try:
@@ -266,8 +269,9 @@ def _metric_rows(path: Path) -> list[dict]:
     ]
 
 
-def _logged_rows(path: Path) -> list[dict]:
-    """metrics.csv as rows with their line numbers; a row cut short by a kill is dropped."""
+def _logged_rows(path: Path, upto: int | None = None) -> list[dict]:
+    """metrics.csv as rows with their line numbers, up to update `upto` if given (later rows
+    rerun, whatever they hold); a row cut short by a kill is dropped."""
     lines = _metric_lines(path)
     if not lines:
         return []
@@ -278,7 +282,9 @@ def _logged_rows(path: Path) -> list[dict]:
             continue
         values = next(csv.reader([line]))
         row = {**dict(zip(header, values, strict=False)), "__line__": number}
-        _number(row, "update", path, integer=True)
+        update = _number(row, "update", path, integer=True)
+        if upto is not None and update > upto:
+            continue
         if len(values) != len(header):
             raise SessionError(
                 f"{path}:{number}: {len(values)} values where the header names {len(header)}; "
@@ -344,7 +350,7 @@ def _trim_metrics(path: Path, update: int) -> None:
     if not path.is_file():
         return
     lines = _metric_lines(path)
-    kept = [r for r in _logged_rows(path) if int(r["update"]) <= update]
+    kept = _logged_rows(path, upto=update)
     text = "".join(lines[:1] + [lines[r["__line__"] - 1] for r in kept])
     temporary = path.with_suffix(".tmp")
     temporary.write_text(text, encoding="utf-8")  # no header yet: the next row writes one
