@@ -46,6 +46,7 @@ class Span(NamedTuple):
 
 BOM = "\ufeff"
 _ESCAPED_BYTE = re.compile("[\udc80-\udcff]")  # how `surrogateescape` keeps a bad byte
+_LINE_END = re.compile("\r\n|\r|\n")
 
 
 @dataclass(frozen=True)
@@ -73,7 +74,8 @@ class SourceFile:
     def decode(cls, name: str, raw: bytes) -> SourceFile:
         bom = raw.startswith(BOM.encode("utf-8"))
         text = (raw[3:] if bom else raw).decode("utf-8", "surrogateescape")
-        newline = "\r\n" if "\r\n" in text else "\r" if "\r" in text else "\n"
+        first = _LINE_END.search(text)  # a file that mixes endings is rewritten with its first
+        newline = first.group() if first else "\n"
         text = text.replace("\r\n", "\n").replace("\r", "\n")
         undecodable = tuple(
             (match.start(), ord(match.group()) - 0xDC00) for match in _ESCAPED_BYTE.finditer(text)

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from hypothesis import given
+import re
+
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from nudge_dsl.parser import parse
@@ -28,6 +30,7 @@ def test_a_byte_order_mark_is_kept_apart_and_written_back() -> None:
 
 @given(st.text())
 def test_utf8_text_round_trips_byte_for_byte(text: str) -> None:
+    assume(len(set(re.findall("\r\n|\r|\n", text))) <= 1)  # one kind of line ending
     raw = text.encode("utf-8", "surrogatepass")
     source = SourceFile.decode("x.pl", raw)
     if source.undecodable:  # lone surrogates are not UTF-8
@@ -53,3 +56,9 @@ def test_decoding_many_bad_bytes_takes_linear_time() -> None:
         "assert len(s.undecodable) == 200_000 and s.undecodable[1] == (12, 0xE9)"
     )
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
+
+
+def test_a_file_that_mixes_line_endings_is_written_with_its_first() -> None:
+    source = SourceFile.decode("x.pl", b"a.\r\nb.\nc.\r")
+    assert (source.text, source.newline) == ("a.\nb.\nc.\n", "\r\n")
+    assert source.encode(source.text) == b"a.\r\nb.\r\nc.\r\n"
