@@ -5,9 +5,11 @@ All but `compile` run without torch (a test holds them to it).
 
 from __future__ import annotations
 
+import contextlib
 import os
-import shutil
+import stat
 import sys
+import tempfile
 import time
 from enum import Enum
 from pathlib import Path
@@ -87,27 +89,41 @@ def fmt(
 
 
 def _replace(path: Path, data: bytes) -> None:
-    """Write beside the file, then rename over it, so a crash leaves the old file whole.
+    """Write a new file beside the old one, then rename it over: a crash leaves one whole.
 
-    A symbolic link is written through, and the file keeps its permissions.
+    A symbolic link is written through; the file keeps its permissions and owner; a file
+    with other hard links, or in a folder we may not write in, is rewritten in place.
     """
     target = path.resolve()
-    temporary = target.with_name(f".{target.name}.nudge-fmt")
+    if not os.access(target, os.W_OK):
+        fail(f"cannot rewrite {path}: it is read-only")
+    status = target.stat()
     try:
-        with temporary.open("wb") as handle:
+        if status.st_nlink > 1:
+            raise PermissionError  # a rename would split the hard links
+        descriptor, name = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
+    except PermissionError:
+        _rewrite_in_place(path, target, data)
+        return
+    temporary = Path(name)
+    try:
+        with os.fdopen(descriptor, "wb") as handle:
             handle.write(data)
             handle.flush()
             os.fsync(handle.fileno())
-        shutil.copymode(target, temporary)
+        os.chmod(temporary, stat.S_IMODE(status.st_mode))
+        with contextlib.suppress(PermissionError):  # only root can give a file away
+            os.chown(temporary, status.st_uid, status.st_gid)
         temporary.replace(target)
-    except PermissionError:  # a folder we may not write in: rewrite the file itself
-        temporary.unlink(missing_ok=True)
-        try:
-            target.write_bytes(data)
-        except OSError as error:
-            fail(f"cannot rewrite {path}: {error.strerror}")
     except OSError as error:
         temporary.unlink(missing_ok=True)
+        fail(f"cannot rewrite {path}: {error.strerror}")
+
+
+def _rewrite_in_place(path: Path, target: Path, data: bytes) -> None:
+    try:
+        target.write_bytes(data)
+    except OSError as error:
         fail(f"cannot rewrite {path}: {error.strerror}")
 
 

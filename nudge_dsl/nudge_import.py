@@ -92,13 +92,13 @@ class _RuleSetReader:
         source = SourceFile.read(self.directory / name)
         numbered = [
             (number, line.strip())
-            for number, line in enumerate(source.text.splitlines(), start=1)
+            for number, line in enumerate(source.text.split("\n"), start=1)
             if line.strip()
         ]
         return source, numbered
 
     def report(self, source: SourceFile, line: int, message: str, hint: str) -> None:
-        offset = sum(len(text) + 1 for text in source.text.splitlines()[: line - 1])
+        offset = sum(len(text) + 1 for text in source.text.split("\n")[: line - 1])
         length = len(source.line_text(line))
         self.diagnostics.append(
             Diagnostic(source, source.span_at(offset, max(length, 1)), "E006", message, hint)

@@ -12,6 +12,7 @@ import hashlib
 import math
 import os
 import re
+import sys
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -84,8 +85,12 @@ def _table_cache(grammar: str) -> str | None:
 
     Lark unpickles the cache, so it must never live where another user could plant one.
     """
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    folder = Path(base) / "nudge-dsl"
+    base = Path(os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"))
+    if not base.is_absolute():  # a relative one would land in the current folder
+        base = Path(os.path.expanduser("~/.cache"))
+        if not base.is_absolute():
+            return None
+    folder = base / "nudge-dsl"
     try:
         folder.mkdir(mode=0o700, parents=True, exist_ok=True)
         status = folder.stat()
@@ -93,7 +98,8 @@ def _table_cache(grammar: str) -> str | None:
         return None
     if status.st_uid != os.getuid() or status.st_mode & 0o022:
         return None
-    key = hashlib.sha256(f"{lark.__version__}\n{grammar}".encode()).hexdigest()[:16]
+    versions = f"{lark.__version__} {sys.version_info[:2]}"
+    key = hashlib.sha256(f"{versions}\n{grammar}".encode()).hexdigest()[:16]
     return str(folder / f"grammar-{key}.lark-cache")
 
 

@@ -95,7 +95,7 @@ class SourceFile:
         return Path(self.name).resolve().parent
 
     def line_text(self, line: int) -> str:
-        lines = self.text.splitlines()
+        lines = self.text.split("\n")  # as lark and `_position` count: not at ^L or U+2028
         return lines[line - 1] if 1 <= line <= len(lines) else ""
 
     def span_at(self, offset: int, length: int = 1) -> Span:

@@ -4,6 +4,7 @@ half-made run directory; now each is one line, a non-zero exit, and nothing left
 from __future__ import annotations
 
 import math
+import os
 import re
 import shutil
 from pathlib import Path
@@ -61,6 +62,15 @@ def test_seeds_and_threads_beyond_what_torch_takes_are_usage_errors(tmp_path: Pa
     config.write_text("seed = true\n")
     fails("train", MEETINGROOM, "--config", config, "--out", tmp_path, phrase="expected int")
     assert [p.name for p in tmp_path.iterdir()] == ["bool.toml"]
+
+
+def test_settings_out_of_range_are_refused_before_any_run_directory(tmp_path: Path) -> None:
+    config = tmp_path / "big.toml"
+    config.write_text("gamma = 1" + "0" * 400 + "\n")
+    fails("train", MEETINGROOM, "--config", config, "--out", tmp_path / "runs", phrase="gamma")
+    for setting in ("option.half_life=0", "epochs=0", "max_grad_norm=-1", "option.clip=nan"):
+        fails("train", MEETINGROOM, "--set", setting, "--out", tmp_path / "runs", phrase="must")
+    assert not (tmp_path / "runs").exists()
 
 
 def test_an_environment_setting_that_is_not_a_table(tmp_path: Path) -> None:
@@ -129,6 +139,45 @@ def test_metrics_rows_blank_short_or_cut_short(tmp_path: Path, trained_run: Path
     assert metrics.read_text() == ""
 
 
+def test_rows_after_the_checkpoint_are_dropped_whatever_they_hold(tmp_path: Path) -> None:
+    config = load(None, None, total_steps=2048, num_envs=8, checkpoint_every=2)
+    run = sessions.create(MEETINGROOM, config, tmp_path)
+    sessions.train(run)
+    metrics = run.directory / "metrics.csv"
+    lines = metrics.read_text().splitlines(keepends=True)
+    assert len(lines) == 5  # the header and updates 1-4; latest.pt holds update 4
+    metrics.write_bytes("".join(lines).encode() + b"x5,25\xff60\n\x00\x00\n")
+    assert sessions.resume(run.directory).trainer.update == 4
+    assert metrics.read_text() == "".join(lines)
+
+
+def test_a_resume_with_another_environment_count_says_so(tmp_path: Path) -> None:
+    config = load(None, None, total_steps=1024, num_envs=8)
+    run = sessions.create(ROOT / "examples" / "custom_env" / "corridor.pl", config, tmp_path)
+    sessions.train(run)
+    settings = run.directory / "config.toml"
+    settings.write_text(settings.read_text().replace("num_envs = 8", "num_envs = 16"))
+    fails("train", "--resume", run.directory, phrase="holds 8 environments and config.toml asks")
+
+
+def test_a_full_disk_is_one_line_and_leaves_no_temporary_file(tmp_path: Path, monkeypatch) -> None:
+    config = load(None, None, total_steps=1024, num_envs=8)
+    run = sessions.create(MEETINGROOM, config, tmp_path)
+
+    def full(*args, **kwargs):
+        raise RuntimeError("[enforce fail at inline_container.cc:672] unexpected pos 0")
+
+    monkeypatch.setattr(sessions.torch, "save", full)
+    with pytest.raises(sessions.SessionError, match="is the disk full"):
+        sessions.save_checkpoint(run, "latest.pt")
+    assert not list(run.checkpoints.glob("*.tmp"))
+
+
+def test_a_new_run_directory_can_resume_before_training_starts(tmp_path: Path) -> None:
+    run = sessions.create(MEETINGROOM, load(None, None, total_steps=1024, num_envs=8), tmp_path)
+    assert sessions.resume(run.directory).trainer.update == 0
+
+
 def test_a_junk_metrics_row_is_named_with_its_line(tmp_path: Path, trained_run: Path) -> None:
     run = copy_of(trained_run, tmp_path)
     metrics = run / "metrics.csv"
@@ -189,6 +238,28 @@ def test_fmt_keeps_crlf_endings_links_and_permissions(tmp_path: Path) -> None:
     assert invoke("fmt", "--write", link)[0] == 0
     assert link.is_symlink() and real.read_bytes() == b"a(X) :- b(X).\r\n"
     assert real.stat().st_mode & 0o777 == 0o640
+
+
+def test_fmt_refuses_a_read_only_file_and_keeps_hard_links(tmp_path: Path, monkeypatch) -> None:
+    import nudge_dsl.cli.source_commands as source_commands
+
+    first, second = tmp_path / "first.pl", tmp_path / "second.pl"
+    first.write_text("a(X):-b(X).\n")
+    second.hardlink_to(first)
+    assert invoke("fmt", "--write", first)[0] == 0
+    assert second.read_text() == "a(X) :- b(X).\n" and first.stat().st_nlink == 2
+    locked = tmp_path / "locked.pl"
+    locked.write_text("a(X):-b(X).\n")
+    monkeypatch.setattr(source_commands.os, "access", lambda path, mode: mode != os.W_OK)
+    fails("fmt", "--write", locked, phrase="it is read-only")
+    assert locked.read_text() == "a(X):-b(X).\n"
+
+
+def test_excerpts_count_lines_as_the_lexer_does(tmp_path: Path) -> None:
+    path = tmp_path / "ff.pl"
+    path.write_text(":- env meetingroom.\n% note\x0cmore\np :- q.\n")
+    output = fails("check", path, phrase=f"{path}:3:6: error[E101]")
+    assert "3 | p :- q." in output
 
 
 def test_compile_reports_a_bad_file_on_stdout_as_check_does(tmp_path: Path) -> None:

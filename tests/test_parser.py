@@ -126,3 +126,7 @@ def test_parse_tables_are_cached_only_where_no_one_else_can_write(tmp_path, monk
     (shared / "nudge-dsl").chmod(0o777)
     monkeypatch.setenv("XDG_CACHE_HOME", str(shared))
     assert _table_cache("grammar") is None
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("XDG_CACHE_HOME", "relative")  # the XDG spec says to ignore it
+    _table_cache("grammar")
+    assert not (tmp_path / "relative").exists()

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
@@ -27,6 +28,14 @@ class Role:
     entropy: float
     value: float
     half_life: float  # of the exponential learning-rate decay, as a fraction of training
+
+    def __post_init__(self) -> None:
+        if not (_positive(self.learning_rate) and _positive(self.clip)):
+            raise ConfigError("learning_rate and clip must be finite and above 0")
+        if not _positive(self.half_life):
+            raise ConfigError("half_life must be finite and above 0 (a fraction of training)")
+        if not (_finite(self.entropy) and _finite(self.value)) or min(self.entropy, self.value) < 0:
+            raise ConfigError("entropy and value coefficients must be finite and at least 0")
 
 
 @dataclass(frozen=True)
@@ -63,6 +72,12 @@ class TrainConfig:
             problems.append("gamma must lie in (0, 1] and gae_lambda in [0, 1]")
         if self.meta not in ("logic", "neural"):
             problems.append("meta must be `logic` or `neural`")
+        if self.total_steps < 1 or self.epochs < 1:
+            problems.append("total_steps and epochs must be at least 1")
+        if not _positive(self.max_grad_norm):
+            problems.append("max_grad_norm must be finite and above 0")
+        if not (_finite(self.termination_entropy) and _finite(self.termination_regularizer)):
+            problems.append("termination_entropy and termination_regularizer must be finite")
         if not 0 <= self.seed <= MAX_SEED:
             problems.append(f"seed must lie in [0, 2**63 - 1] (got {self.seed})")
         if not 1 <= self.threads <= MAX_THREADS:
@@ -81,6 +96,14 @@ class TrainConfig:
     @property
     def updates(self) -> int:
         return max(1, self.total_steps // (self.rollout_length * self.num_envs))
+
+
+def _finite(value: float) -> bool:
+    return math.isfinite(value)
+
+
+def _positive(value: float) -> bool:
+    return math.isfinite(value) and value > 0
 
 
 def load(path: Path | None, overrides: dict[str, str] | None = None, **direct) -> TrainConfig:
@@ -164,7 +187,7 @@ def _apply(config: TrainConfig, values: dict, origin: str) -> TrainConfig:
                 config = replace(config, **{top: inner})
             else:
                 config = replace(config, **{top: _coerce(value, type(current))})
-        except (TypeError, ValueError) as error:
+        except (TypeError, ValueError, OverflowError) as error:
             raise ConfigError(f"{origin}: `{key}` = {value!r}: {error}") from None
     return config
 

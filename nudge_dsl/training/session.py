@@ -166,6 +166,7 @@ def create(rule_file: Path, config: TrainConfig, out: Path | None, env_overrides
         ) from None
     try:
         _fill_run_directory(session, rule_file, config)
+        save_checkpoint(session, "latest.pt")  # resumable from its first moment
     except BaseException as error:
         shutil.rmtree(directory, ignore_errors=True)  # a half-made run directory misleads
         if isinstance(error, OSError):
@@ -270,21 +271,23 @@ def _metric_rows(path: Path) -> list[dict]:
 
 
 def _logged_rows(path: Path, upto: int | None = None) -> list[dict]:
-    """metrics.csv as rows with their line numbers, up to update `upto` if given (later rows
-    rerun, whatever they hold); a row cut short by a kill is dropped."""
+    """metrics.csv as rows with their line numbers; with `upto`, only the rows up to that
+    update (what follows reruns, whatever it holds); a row cut short by a kill is dropped."""
     lines = _metric_lines(path)
     if not lines:
         return []
     header = next(csv.reader(lines[:1]))
     rows = []
     for number, line in enumerate(lines[1:], start=2):
+        if upto is not None and rows and int(rows[-1]["update"]) >= upto:
+            break
         if not line.strip():
             continue
         values = next(csv.reader([line]))
         row = {**dict(zip(header, values, strict=False)), "__line__": number}
-        update = _number(row, "update", path, integer=True)
-        if upto is not None and update > upto:
-            continue
+        if upto is not None and _update_after(row, upto):
+            break
+        _number(row, "update", path, integer=True)
         if len(values) != len(header):
             raise SessionError(
                 f"{path}:{number}: {len(values)} values where the header names {len(header)}; "
@@ -292,6 +295,13 @@ def _logged_rows(path: Path, upto: int | None = None) -> list[dict]:
             )
         rows.append(row)
     return rows
+
+
+def _update_after(row: dict, upto: int) -> bool:
+    try:
+        return int(row.get("update", "")) > upto
+    except ValueError:
+        return False  # not a number: reported as such, since it comes before the checkpoint
 
 
 def _metric_lines(path: Path) -> list[str]:
@@ -318,10 +328,8 @@ def _number(row: dict, column: str, path: Path, integer: bool = False) -> float:
 
 
 def _read_text(path: Path) -> str:
-    try:
-        return path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as error:
-        raise SessionError(f"{path}: not UTF-8 ({error.reason}); delete or mend it") from None
+    """Bytes that are not UTF-8 read as U+FFFD: reported only in a row that is kept."""
+    return path.read_bytes().decode("utf-8", "replace")
 
 
 CHECKPOINTS = ("best", "latest")
@@ -353,8 +361,12 @@ def _trim_metrics(path: Path, update: int) -> None:
     kept = _logged_rows(path, upto=update)
     text = "".join(lines[:1] + [lines[r["__line__"] - 1] for r in kept])
     temporary = path.with_suffix(".tmp")
-    temporary.write_text(text, encoding="utf-8")  # no header yet: the next row writes one
-    temporary.replace(path)
+    try:
+        temporary.write_text(text, encoding="utf-8")  # no header yet: the next row writes one
+        temporary.replace(path)
+    except OSError as error:
+        temporary.unlink(missing_ok=True)
+        raise SessionError(f"cannot rewrite {path} ({error.strerror}); is the disk full?") from None
 
 
 # --- checkpoints --------------------------------------------------------------------------
@@ -400,12 +412,23 @@ def checkpoint_state(session: Session) -> dict:
 def save_checkpoint(session: Session, name: str) -> Path:
     path = session.checkpoints / name
     temporary = path.with_suffix(".tmp")
-    with temporary.open("wb") as handle:
-        torch.save(checkpoint_state(session), handle)
-        handle.flush()
-        os.fsync(handle.fileno())  # on disk before the rename, so a crash keeps one whole file
-    temporary.replace(path)  # atomic: a kill never leaves half a checkpoint
+    try:
+        with temporary.open("wb") as handle:
+            torch.save(checkpoint_state(session), handle)
+            handle.flush()
+            os.fsync(handle.fileno())  # on disk before the rename: a crash keeps one whole file
+        temporary.replace(path)  # atomic: a kill never leaves half a checkpoint
+    except (OSError, RuntimeError) as error:  # torch.save reports a full disk as RuntimeError
+        temporary.unlink(missing_ok=True)
+        raise SessionError(
+            f"cannot write {path} ({_first_line(error)}); is the disk full?"
+        ) from None
     return path
+
+
+def _first_line(error: BaseException) -> str:
+    text = str(error).strip().splitlines()
+    return text[0] if text else type(error).__name__
 
 
 AGENT_PARTS = ("agent", "progress.steps")
@@ -461,6 +484,8 @@ def load_checkpoint(session: Session, path: Path, agent_only: bool = False) -> N
         ) from None
     try:
         _restore_training_state(session, state, agent_only)
+    except SessionError as error:
+        raise SessionError(f"{path}: {error}") from None
     except (KeyError, TypeError, ValueError, AttributeError, IndexError, RuntimeError) as error:
         raise SessionError(
             f"{path} is damaged ({type(error).__name__}: {error}); "
@@ -473,6 +498,12 @@ def _restore_training_state(session: Session, state: dict, agent_only: bool) -> 
     if agent_only:
         trainer.steps = int(state["progress"]["steps"])
         return
+    held, wanted = len(state["rollout"]["obs"]), session.config.num_envs
+    if held != wanted:
+        raise SessionError(
+            f"the checkpoint holds {held} environments and config.toml asks for {wanted}; "
+            f"set num_envs back to {held} to resume"
+        )
     trainer.reward_norm.load_state_dict(state["reward_norm"])
     trainer.update = int(state["progress"]["update"])
     trainer.steps = int(state["progress"]["steps"])
@@ -512,31 +543,22 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
     rows: list[dict] = []
     metrics_path = session.directory / "metrics.csv"
     writer_state: dict = {}
-    if not (session.checkpoints / "latest.pt").exists():  # resumable from its first moment
-        save_checkpoint(session, "latest.pt")
     board = open_board(session.directory, session.trainer.steps)
     last_saved = [time.monotonic()]
 
     def record(row: dict) -> None:
         rows.append(row)
-        new = not metrics_path.exists() or metrics_path.stat().st_size == 0
-        with metrics_path.open("a", newline="", encoding="utf-8") as handle:
-            fields = writer_state.setdefault("fields", list(row))
-            writer = csv.DictWriter(handle, fieldnames=fields, extrasaction="ignore")
-            if new:
-                writer.writeheader()
-            writer.writerow(row)
+        now = time.monotonic()
+        every, seconds = session.config.checkpoint_every, session.config.checkpoint_seconds
+        due = session.trainer.update % every == 0 or now - last_saved[0] >= seconds
+        _append_metrics(metrics_path, row, writer_state, durable=due)
         if board is not None:
             board.log(row)
         success = session.success_window(row)
         if not math.isnan(success) and success > session.best_success:
             session.best_success = success
             save_checkpoint(session, "best.pt")
-        now = time.monotonic()
-        every = session.config.checkpoint_every
-        if session.trainer.update % every == 0 or now - last_saved[0] >= (
-            session.config.checkpoint_seconds
-        ):
+        if due:
             save_checkpoint(session, "latest.pt")
             last_saved[0] = now
         if on_update is not None:
@@ -557,6 +579,23 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
     if board is not None:
         board.raise_failure()  # after the checkpoints: a logging failure loses no training
     return rows
+
+
+def _append_metrics(path: Path, row: dict, state: dict, durable: bool) -> None:
+    """One row of metrics.csv; `durable` puts it on disk before the checkpoint that counts it."""
+    try:
+        new = not path.exists() or path.stat().st_size == 0
+        with path.open("a", newline="", encoding="utf-8") as handle:
+            fields = state.setdefault("fields", list(row))
+            writer = csv.DictWriter(handle, fieldnames=fields, extrasaction="ignore")
+            if new:
+                writer.writeheader()
+            writer.writerow(row)
+            if durable:
+                handle.flush()
+                os.fsync(handle.fileno())
+    except OSError as error:
+        raise SessionError(f"cannot write {path} ({error.strerror}); is the disk full?") from None
 
 
 def learned_rules(session: Session, min_weight: float | None = None, as_json=False):
