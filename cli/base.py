@@ -16,7 +16,7 @@ import typer
 from typer.core import TyperArgument, TyperCommand
 
 from nudge_dsl.errors import UserError
-from nudge_dsl.training.config import MAX_SEED, MAX_THREADS
+from nudge_dsl.training.limits import MAX_SEED, MAX_THREADS
 
 
 class Command(TyperCommand):

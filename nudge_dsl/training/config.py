@@ -11,8 +11,7 @@ import tomllib
 
 from nudge_dsl.errors import UserError
 
-MAX_SEED = 2**63 - 1  # torch.manual_seed's limit
-MAX_THREADS = 1024
+from .limits import MAX_SEED, MAX_THREADS
 
 
 class ConfigError(UserError, ValueError):
