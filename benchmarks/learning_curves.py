@@ -1,6 +1,7 @@
 """Learning curves of the thesis's agents at equal budgets on MeetingRoom 1×4.
 
     python benchmarks/learning_curves.py [--steps 300000] [--seeds 0 1 2] [--out DIR]
+    python benchmarks/learning_curves.py --agents "ω-NUDGE" "NUDGE flat"   # names start so
 
 Trains ω-NUDGE (options from scratch), ω-NUDGE over the pretrained options, NUDGE flat,
 neural flat PPO and the neural hierarchy, each for `--steps`; prints training success
@@ -46,12 +47,18 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=300_000)
     parser.add_argument("--seeds", type=int, nargs="+", default=[0])
     parser.add_argument("--out", type=Path, default=None, help="keep the run directories here")
+    parser.add_argument(
+        "--agents", nargs="+", default=None, help="only the agents whose names start so"
+    )
     args = parser.parse_args()
+    agents = [a for a in AGENTS if args.agents is None or a[0].startswith(tuple(args.agents))]
+    if not agents:
+        parser.error(f"no agent name starts with {args.agents}; names: {[a[0] for a in AGENTS]}")
     print(f"MeetingRoom 1x4, {args.steps:,} steps per agent, seeds {args.seeds}")
     print("training success per tenth of the budget, then 200 evaluation episodes")
     with tempfile.TemporaryDirectory() as folder:
         out = args.out or Path(folder)
-        for name, rule_file, meta in AGENTS:
+        for name, rule_file, meta in agents:
             successes = [
                 train_one(name, rule_file, meta, args.steps, seed, out) for seed in args.seeds
             ]

@@ -36,9 +36,12 @@ def crisp_values(program: TensorProgram, initial: torch.Tensor, kept: torch.Tens
     for layer in program.layers:
         live = kept[layer.instance_rule]
         heads = layer.head_atoms[layer.instance_slot]
-        for _ in range(max(layer.repeats, 1)):
+        for _ in range(layer.repeats):  # a recursive layer stops at its fixpoint
             fires = (layer_bodies(layer, values) > THRESHOLD) & live
-            values = _column_max(values, heads, fires.to(values.dtype))
+            updated = _column_max(values, heads, fires.to(values.dtype))
+            if torch.equal(updated, values):
+                break
+            values = updated
     return values
 
 

@@ -14,8 +14,9 @@ Python loop.
 
 from __future__ import annotations
 
+import bisect
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
 
@@ -55,19 +56,52 @@ class AtomTable:
             np.ravel_multi_index(constants, self.shapes[predicate]) if constants else 0
         )
 
+    def predicate_of(self, atom: int) -> str:
+        """The predicate whose block holds a (non-constant) atom index."""
+        starts = self._starts()
+        position = bisect.bisect_right(starts[0], atom) - 1
+        if atom < 2 or position < 0 or atom >= self.size:
+            raise IndexError(atom)
+        return starts[1][position]
+
     def name(self, atom: int) -> str:
         """`p(a, b)` for an atom index, as explanations print it."""
         if atom in (FALSE, TRUE):
             return "false" if atom == FALSE else "true"
-        for predicate, offset in self.offsets.items():
-            if offset <= atom < offset + self.count(predicate):
-                arg_types = self.program.predicates[predicate].arg_types
-                if not arg_types:
-                    return predicate
-                indices = np.unravel_index(atom - offset, self.shapes[predicate])
-                names = [self.program.types[t][i] for t, i in zip(arg_types, indices, strict=True)]
-                return f"{predicate}({', '.join(names)})"
-        raise IndexError(atom)
+        predicate = self.predicate_of(atom)
+        arg_types = self.program.predicates[predicate].arg_types
+        if not arg_types:
+            return predicate
+        indices = np.unravel_index(atom - self.offsets[predicate], self.shapes[predicate])
+        names = [self.program.types[t][i] for t, i in zip(arg_types, indices, strict=True)]
+        return f"{predicate}({', '.join(names)})"
+
+    def _starts(self) -> tuple[list[int], list[str]]:
+        cached = self.__dict__.get("_start_index")
+        if cached is None:  # offsets ascend in table order; empty blocks never match
+            live = [(o, p) for p, o in self.offsets.items() if self.count(p)]
+            cached = ([o for o, _ in live], [p for _, p in live])
+            object.__setattr__(self, "_start_index", cached)
+        return cached
+
+
+class AtomNames(Sequence):
+    """The atom names of a table as a read-only sequence that names an atom when read."""
+
+    def __init__(self, atoms: AtomTable) -> None:
+        self._atoms = atoms
+
+    def __len__(self) -> int:
+        return self._atoms.size
+
+    def __getitem__(self, index):
+        if isinstance(index, slice):
+            return [self._atoms.name(i) for i in range(*index.indices(len(self)))]
+        if index < 0:
+            index += len(self)
+        if not 0 <= index < len(self):
+            raise IndexError(index)
+        return self._atoms.name(index)
 
 
 @dataclass(frozen=True)

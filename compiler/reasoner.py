@@ -32,7 +32,7 @@ import torch
 from torch import nn
 
 from .cost import check_budget, estimate, format_bytes
-from .grounding import FALSE, TRUE, AtomTable, ground_rule, group_literals
+from .grounding import FALSE, TRUE, AtomNames, AtomTable, ground_rule, group_literals
 from .ir import TypedProgram, lower_file
 from .tensorize import LayerBuffers, LayerPlan, plan_layers, tensorize_layer
 from .valuation import ValuationCall, evaluate, plan_valuations
@@ -42,14 +42,37 @@ NSFR_STEPS = 2
 WEIGHT_EPSILON = 1e-6
 
 
-def segment_softor(values: torch.Tensor, segment: torch.Tensor, count: int, gamma: float):
-    """γ·logsumexp(x/γ) over each segment, per sample: (B, N) → (B, count)."""
-    index = segment.unsqueeze(0).expand(values.shape[0], -1)
+EXP_FLOOR = -80.0  # exp below about -87 is a float32 denormal: slow, and adds nothing to a sum
+
+
+def _segment_peak(values: torch.Tensor, index: torch.Tensor, count: int) -> torch.Tensor:
     peak = torch.full(
         (values.shape[0], count), -math.inf, dtype=values.dtype, device=values.device
     ).scatter_reduce(1, index, values, reduce="amax", include_self=True)
-    peak = peak.detach()  # the shift cancels out of the value and the gradient
-    scaled = torch.exp((values - peak.gather(1, index)) / gamma)
+    return peak.detach()  # the shift cancels out of the value and the gradient
+
+
+def segment_softor(values: torch.Tensor, segment: torch.Tensor, count: int, gamma: float):
+    """γ·log(1 + Σ (e^{x/γ} − 1)) over each segment, per sample: (B, N) → (B, count).
+
+    Exactly 0 on a set of zeros and exactly x on a set of zeros and one x, so crisp
+    inputs give crisp outputs; at least the maximum; gradient e^{(x − value)/γ} per row.
+    Computed shifted by the segment's maximum m, as m + γ·log(Σ e^{(x−m)/γ}(1 − e^{−x/γ})
+    + e^{−m/γ}), whose terms are all non-negative (no cancellation).
+    """
+    index = segment.unsqueeze(0).expand(values.shape[0], -1)
+    peak = _segment_peak(values, index, count)
+    shifted = ((values - peak.gather(1, index)) / gamma).clamp(min=EXP_FLOOR)
+    terms = torch.exp(shifted) * -torch.expm1(-values / gamma)
+    floor = torch.exp((-peak / gamma).clamp(min=EXP_FLOOR))
+    return peak + gamma * torch.log(floor.scatter_add(1, index, terms))
+
+
+def segment_logsumexp(values: torch.Tensor, segment: torch.Tensor, count: int, gamma: float):
+    """NSFR's soft-or γ·logsumexp(x/γ) over each segment, per sample: (B, N) → (B, count)."""
+    index = segment.unsqueeze(0).expand(values.shape[0], -1)
+    peak = _segment_peak(values, index, count)
+    scaled = torch.exp(((values - peak.gather(1, index)) / gamma).clamp(min=EXP_FLOOR))
     total = torch.zeros_like(peak).scatter_add(1, index, scaled)
     return peak + gamma * torch.log(total)
 
@@ -63,12 +86,16 @@ class _Layer(nn.Module):
     def __init__(self, buffers: LayerBuffers) -> None:
         super().__init__()
         self.repeats = buffers.repeats
+        self.recursive = buffers.recursive
         self.groups = buffers.groups
         self.single_row_groups = buffers.single_row_groups
         self.uses_negation = buffers.uses_negation
         self.rule_indices = buffers.rule_indices
         for name, array in buffers.arrays().items():
             self.register_buffer(name, torch.from_numpy(array.copy()), persistent=False)
+        if buffers.recursive:  # each head's value from before the loop joins its instances
+            carried = np.concatenate([buffers.instance_slot, np.arange(len(buffers.head_atoms))])
+            self.register_buffer("carried_slot", torch.from_numpy(carried), persistent=False)
         # one group per instance, in order (no body-only variables, no facts)
         columns = buffers.instance_groups
         self.groups_are_instances = (
@@ -82,7 +109,8 @@ class _Layer(nn.Module):
 class CompileOptions:
     semantics: str = "default"
     gamma: float = 0.01
-    recursion_steps: int | None = None
+    recursion_steps: int | None = None  # the most passes of a recursive layer
+    fixpoint_tolerance: float = 1e-6  # a recursive layer stops once no head moves more
     default_weight: float = 0.5
     debug: bool = False
     seed: int = 0
@@ -100,6 +128,7 @@ class TensorProgram(nn.Module):
         self.atoms = AtomTable.build(program)
         self.gamma = options.gamma
         self.debug = options.debug
+        self.last_passes: tuple[int, ...] = ()  # passes per layer in the latest forward
         self.valuations: list[ValuationCall] = plan_valuations(program, self.atoms)
         for i, call in enumerate(self.valuations):
             for j, argument in enumerate(call.arguments):
@@ -177,12 +206,39 @@ class TensorProgram(nn.Module):
         if self.options.semantics == "nsfr":
             return self._nsfr_forward(values)
         weights = self.rule_weights.to(values.dtype)
+        passes = []
         for layer in self.layers:
-            for _ in range(layer.repeats):
-                values = self._apply_layer(layer, values, weights)
+            if layer.recursive:
+                values, count = self._fixpoint(layer, values, weights)
+                passes.append(count)
+            else:
+                values = values.index_copy(1, layer.head_atoms, self._heads(layer, values, weights))
+                passes.append(1)
+        self.last_passes = tuple(passes)
         return values
 
-    def _apply_layer(self, layer: _Layer, values: torch.Tensor, weights: torch.Tensor):
+    def _fixpoint(self, layer: _Layer, values: torch.Tensor, weights: torch.Tensor):
+        """Repeat a recursive layer until no head atom changes by more than the tolerance.
+
+        Each pass soft-ors the layer's instances with the heads' values from before the
+        loop, which the component's other rules set; on crisp inputs the pass count is the
+        longest derivation plus one.
+        """
+        before = values.index_select(1, layer.head_atoms)
+        current = before
+        count = 0
+        while count < layer.repeats:
+            count += 1
+            heads = self._heads(layer, values, weights, carried=before)
+            change = (heads - current).abs().max() if heads.numel() else heads.new_zeros(())
+            values = values.index_copy(1, layer.head_atoms, heads)
+            current = heads
+            if change.item() <= self.options.fixpoint_tolerance:
+                break
+        return values, count
+
+    def _heads(self, layer: _Layer, values: torch.Tensor, weights: torch.Tensor, carried=None):
+        """(B, H): the layer's head atoms, soft-or'ed over their instances (and `carried`)."""
         extended = torch.cat([values, 1 - values], dim=1) if layer.uses_negation else values
         rows = _gathered(extended, layer.row_atoms).prod(dim=-1)
         if layer.single_row_groups:
@@ -193,8 +249,11 @@ class TensorProgram(nn.Module):
             groups = torch.cat([groups, groups.new_ones(len(groups), 1)], dim=1)  # the padding 1
             groups = _gathered(groups, layer.instance_groups).prod(dim=-1)
         instances = groups * weights[layer.instance_rule]
-        heads = segment_softor(instances, layer.instance_slot, len(layer.head_atoms), self.gamma)
-        return values.index_copy(1, layer.head_atoms, heads.clamp(max=1))
+        slots = layer.instance_slot
+        if carried is not None:
+            instances = torch.cat([instances, carried], dim=1)
+            slots = layer.carried_slot
+        return segment_softor(instances, slots, len(layer.head_atoms), self.gamma).clamp(max=1)
 
     def _nsfr_forward(self, values: torch.Tensor) -> torch.Tensor:
         (layer,) = self.layers
@@ -208,7 +267,7 @@ class TensorProgram(nn.Module):
         for _ in range(NSFR_STEPS):
             extended = torch.cat([values, 1 - values], dim=1) if layer.uses_negation else values
             rows = extended[:, layer.row_atoms].prod(dim=-1)
-            real = segment_softor(rows, layer.row_group, layer.groups, gamma)
+            real = segment_logsumexp(rows, layer.row_group, layer.groups, gamma)
             real = real[:, layer.instance_groups[:, 0]]  # (B, I): one group per instance
             false_row = values[:, FALSE] ** width  # a padding row of FALSE atoms
             clause = gamma * torch.logaddexp(real / gamma, missing + false_row[:, None] / gamma)
@@ -229,8 +288,9 @@ class TensorProgram(nn.Module):
         atoms = self.atoms.atoms_of(predicate)
         return values[:, atoms.start : atoms.stop]
 
-    def atom_names(self) -> list[str]:
-        return [self.atoms.name(i) for i in range(self.atoms.size)]
+    def atom_names(self) -> AtomNames:
+        """Every atom's name, `p(a, b)`, by index; each is made when it is read."""
+        return AtomNames(self.atoms)
 
 
 def compile_program(program: TypedProgram, **options) -> TensorProgram:

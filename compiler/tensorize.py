@@ -1,8 +1,10 @@
 """Stage 3, tensorisation: ground rules → per-layer sparse index buffers.
 
 Rules are evaluated in layers, one per depth of the predicate dependency DAG, so a
-non-recursive program needs exactly that many steps; a layer holding a recursive
-component repeats. Within a layer every buffer is a flat COO-style index list:
+non-recursive program needs exactly that many steps. The recursive rules of each
+recursive component form a layer of their own that repeats until its fixpoint; rules
+that only read lower components run once. Within a layer every buffer is a flat
+COO-style index list:
 
 - `row_atoms (R, L)`: the body atoms of each row (index + G for a negated literal,
   TRUE as padding), multiplied together (soft-and);
@@ -28,6 +30,11 @@ from .ir import Rule, TypedProgram
 
 @dataclass(frozen=True)
 class LayerPlan:
+    """Rules evaluated together. A recursive plan holds the recursive rules of one
+    component; it repeats until its head atoms stop changing, at most `repeats` times,
+    and soft-ors its new instances with the heads' values from before the loop (`carry`).
+    """
+
     rules: tuple[Rule, ...]
     repeats: int
     recursive: bool
@@ -37,6 +44,7 @@ class LayerPlan:
 class LayerBuffers:
     rule_indices: tuple[int, ...]
     repeats: int
+    recursive: bool
     row_atoms: np.ndarray
     row_group: np.ndarray
     groups: int
@@ -57,7 +65,9 @@ class LayerBuffers:
 
 
 def plan_layers(program: TypedProgram, recursion_steps: int | None = None) -> list[LayerPlan]:
-    """Group rules by the depth of their head in the dependency DAG of components."""
+    """Plans in dependency order: per depth of the DAG of predicate components, one plan
+    with every rule whose body reads no predicate of its own component (run once), then
+    one repeating plan per recursive component holding its recursive rules."""
     heads = {rule.head.predicate for rule in program.rules}
     edges: dict[str, set[str]] = defaultdict(set)
     for rule in program.rules:
@@ -67,28 +77,27 @@ def plan_layers(program: TypedProgram, recursion_steps: int | None = None) -> li
     for predicate, number in component.items():
         members[number].add(predicate)
     depth: dict[int, int] = {}
-
-    def depth_of(number: int) -> int:
-        if number not in depth:
-            below = {component[b] for p in members[number] for b in edges[p]} - {number}
-            depth[number] = 1 + max((depth_of(b) for b in below), default=0)
-        return depth[number]
-
-    by_depth: dict[int, list[Rule]] = defaultdict(list)
+    for number in sorted(members):  # Tarjan numbers a component after all it reads
+        below = {component[b] for p in members[number] for b in edges[p]} - {number}
+        depth[number] = 1 + max((depth[b] for b in below), default=0)
+    once: dict[int, list[Rule]] = defaultdict(list)
+    looping: dict[tuple[int, int], list[Rule]] = defaultdict(list)
     for rule in program.rules:
-        by_depth[depth_of(component[rule.head.predicate])].append(rule)
-    plans = []
+        number = component[rule.head.predicate]
+        if any(component.get(lit.predicate) == number for lit in rule.body):
+            looping[depth[number], number].append(rule)
+        else:
+            once[depth[number]].append(rule)
     atoms = AtomTable.build(program)
-    for level in sorted(by_depth):
-        rules = by_depth[level]
-        recursive = {
-            number
-            for number in {component[r.head.predicate] for r in rules}
-            if len(members[number]) > 1 or any(p in edges[p] for p in members[number])
-        }
-        atoms_in_cycles = sum(atoms.count(p) for n in recursive for p in members[n])
-        repeats = (recursion_steps or max(atoms_in_cycles, 1)) if recursive else 1
-        plans.append(LayerPlan(tuple(rules), repeats, bool(recursive)))
+    plans = []
+    for level in sorted(set(once) | {level for level, _ in looping}):
+        if once[level]:
+            plans.append(LayerPlan(tuple(once[level]), 1, False))
+        for (at, number), rules in sorted(looping.items()):
+            if at == level:
+                # each pass derives an atom or confirms the fixpoint, so this bounds crisp inputs
+                bound = sum(atoms.count(p) for p in members[number]) + 1
+                plans.append(LayerPlan(tuple(rules), recursion_steps or bound, True))
     return plans
 
 
@@ -129,6 +138,7 @@ def tensorize_layer(plan: LayerPlan, ground: list[GroundRule], atoms: AtomTable)
     return LayerBuffers(
         tuple(r.index for r in plan.rules),
         plan.repeats,
+        plan.recursive,
         np.concatenate(row_blocks) if row_blocks else np.zeros((0, width), np.int64),
         np.concatenate(group_blocks) if group_blocks else np.zeros(0, np.int64),
         groups,

@@ -104,10 +104,8 @@ def least_model(checked: CheckResult, facts: set[str]) -> set[str]:
 
 
 def softor(values: list[float], gamma: float) -> float:
-    if len(values) == 1:
-        return values[0]
-    peak = max(values)
-    return peak + gamma * math.log(sum(math.exp((v - peak) / gamma) for v in values))
+    """γ·log(1 + Σ (e^{v/γ} − 1)), straight from its definition (float64 holds e^{1/γ})."""
+    return gamma * math.log1p(sum(math.expm1(v / gamma) for v in values))
 
 
 def soft_values(

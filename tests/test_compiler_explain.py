@@ -52,7 +52,7 @@ def test_head_values_are_the_soft_or_of_their_derivations(name: str) -> None:
         for explanation, atom in zip(explain(program, values[b], derived), derived, strict=True):
             terms = [d.value for d in explanation.derivations]
             expected = min(
-                program.gamma * math.log(sum(math.exp(t / program.gamma) for t in terms)), 1.0
+                program.gamma * math.log1p(sum(math.expm1(t / program.gamma) for t in terms)), 1.0
             )
             assert explanation.value == pytest.approx(expected, abs=1e-5), explanation.atom
             assert float(values[b, atom]) == pytest.approx(explanation.value)

@@ -35,7 +35,7 @@ def snapshot(path: Path, semantics: str) -> dict:
         name: [list(p.shape), [round(v, 6) for v in p.detach().flatten().tolist()[:8]]]
         for name, p in program.named_parameters()
     }
-    return {"atoms": program.atom_names(), "buffers": buffers, "parameters": parameters}
+    return {"atoms": list(program.atom_names()), "buffers": buffers, "parameters": parameters}
 
 
 @pytest.mark.parametrize("semantics", ["default", "nsfr"])
