@@ -39,7 +39,7 @@ from .valuation import ValuationCall, evaluate, plan_valuations
 
 SEMANTICS = ("default", "nsfr")
 NSFR_STEPS = 2
-WEIGHT_EPSILON = 1e-6
+WEIGHT_EPSILON = 1e-8  # `1.0 ::` starts at a logit whose float32 sigmoid is exactly 1
 
 
 EXP_FLOOR = -80.0  # exp below about -87 is a float32 denormal: slow, and adds nothing to a sum
@@ -221,19 +221,23 @@ class TensorProgram(nn.Module):
         """Repeat a recursive layer until no head atom changes by more than the tolerance.
 
         Each pass soft-ors the layer's instances with the heads' values from before the
-        loop, which the component's other rules set; on crisp inputs the pass count is the
-        longest derivation plus one.
+        loop, which the component's other rules set. A batch row that has converged keeps
+        its values, so a row's result does not depend on the others. On crisp inputs the
+        pass count is the longest derivation plus one.
         """
         before = values.index_select(1, layer.head_atoms)
         current = before
+        settled = torch.zeros(len(values), 1, dtype=torch.bool, device=values.device)
         count = 0
         while count < layer.repeats:
             count += 1
             heads = self._heads(layer, values, weights, carried=before)
-            change = (heads - current).abs().max() if heads.numel() else heads.new_zeros(())
+            heads = torch.where(settled, current, heads)
+            moved = (heads - current).abs().amax(dim=1, keepdim=True)
+            settled = settled | (moved <= self.options.fixpoint_tolerance)
             values = values.index_copy(1, layer.head_atoms, heads)
             current = heads
-            if change.item() <= self.options.fixpoint_tolerance:
+            if bool(settled.all()):
                 break
         return values, count
 
