@@ -1,7 +1,7 @@
 """Stage 7, the cost report: what a program will cost, counted before anything is allocated.
 
 Counts come from the typed IR by arithmetic over domain sizes, layer by layer as
-`tensorize` will lay them out: index bytes are exact (up to shared head atoms), and
+`tensorize` will lay them out: index bytes are exact, and
 activation floats approximate what autograd keeps per batch element in a forward.
 """
 
@@ -13,9 +13,15 @@ from dataclasses import dataclass
 
 from nudge_dsl.errors import UserError
 
-from .grounding import AtomTable, group_literals, head_assignments
+from .grounding import (
+    AtomTable,
+    distinct_head_atoms,
+    group_literals,
+    head_assignments,
+    instance_heads,
+)
 from .ir import Rule, TypedProgram
-from .tensorize import LayerPlan, plan_layers
+from .tensorize import plan_layers
 
 INDEX_BYTES = 8  # int64
 FLOAT_BYTES = 4  # float32
@@ -55,46 +61,92 @@ class CostReport:
 
 
 def estimate(program: TypedProgram, semantics: str = "default", recursion_steps=None) -> CostReport:
+    """What `compile_program(program, semantics=...)` will allocate, counted in advance.
+
+    Activations are the floats one batch element keeps through a forward and its
+    backward; a recursive layer counts at its cap of passes (an upper bound).
+    """
     atoms = AtomTable.build(program)
-    factorise = semantics == "default"
-    plans = (
-        plan_layers(program, recursion_steps) if factorise else [LayerPlan(program.rules, 1, False)]
-    )
-    costs: list[RuleCost] = []
-    activation = atoms.size + sum(atoms.count(p.name) for p in program.of_kind("valuation"))
-    index = sum(atoms.count(p.name) * p.arity * INDEX_BYTES for p in program.of_kind("valuation"))
-    for plan in plans:
-        shapes = {rule.index: group_literals(rule, program, factorise) for rule in plan.rules}
-        width = max((len(g.literals) for s in shapes.values() for g in s), default=1) or 1
-        depth = max((len(s) for s in shapes.values()), default=1) or 1
-        negation = any(lit.negated for rule in plan.rules for lit in rule.body)
-        single_row = all(g.rows_per_instance == 1 for s in shapes.values() for g in s)
-        layer_floats = (2 * atoms.size if negation else 0) + atoms.size
-        for rule in plan.rules:
-            instances = head_assignments(rule, program)
-            groups = instances * len(shapes[rule.index])
-            rows = sum(instances * g.rows_per_instance for g in shapes[rule.index])
-            rule_index = rows * (width + 1) + instances * (depth + 3)
-            floats = rows * (width + 1) + instances * (depth + 6) + groups
-            if not single_row:
-                floats += 2 * rows + 4 * groups
-            costs.append(
-                RuleCost(rule, instances, rows, rule_index * INDEX_BYTES, floats * plan.repeats)
-            )
-            index += rule_index * INDEX_BYTES
-            activation += floats * plan.repeats
-        activation += layer_floats * plan.repeats
+    valuations = [p for p in program.of_kind("valuation") if p.name in atoms.offsets]
+    index = sum(atoms.count(p.name) * p.arity * INDEX_BYTES for p in valuations)
+    activation = atoms.size + sum(atoms.count(p.name) for p in valuations)
+    if semantics == "default":
+        costs, layer_index, layer_floats = _default_costs(program, atoms, recursion_steps)
+        layers = len(plan_layers(program, recursion_steps))
+    else:
+        costs, layer_index, layer_floats = _nsfr_costs(program, atoms)
+        layers = 1  # NSFR applies every clause to the same V in each step
     costs.sort(key=lambda cost: cost.rule.index)
     return CostReport(
         program.source.name,
         semantics,
         atoms.size,
-        sum(atoms.count(p.name) for p in program.of_kind("valuation")),
-        len(plans),
+        sum(atoms.count(p.name) for p in valuations),
+        layers,
         tuple(costs),
-        index,
-        activation * FLOAT_BYTES,
+        index + layer_index,
+        (activation + layer_floats) * FLOAT_BYTES,
     )
+
+
+def _default_costs(program: TypedProgram, atoms: AtomTable, recursion_steps):
+    costs: list[RuleCost] = []
+    index = floats_total = 0
+    for plan in plan_layers(program, recursion_steps):
+        shapes = {rule.index: group_literals(rule, program) for rule in plan.rules}
+        width = max((len(g.literals) for s in shapes.values() for g in s), default=1) or 1
+        depth = max((len(s) for s in shapes.values()), default=1) or 1
+        negation = any(lit.negated for rule in plan.rules for lit in rule.body)
+        single_row = all(g.rows_per_instance == 1 for s in shapes.values() for g in s)
+        # per instance: its groups, rule and slot (and a carried slot); then each head atom
+        per_instance = depth + (3 if plan.recursive else 2)
+        heads = distinct_head_atoms(plan.rules, program, atoms)
+        index += heads * INDEX_BYTES * (2 if plan.recursive else 1)
+        # per pass: the negated copy and the new values
+        per_pass = (2 * atoms.size if negation else 0) + atoms.size
+        for rule in plan.rules:
+            instances = head_assignments(rule, program)
+            groups = instances * len(shapes[rule.index])
+            rows = sum(instances * g.rows_per_instance for g in shapes[rule.index])
+            rule_index = rows * (width + 1) + instances * per_instance
+            floats = rows * (width + 1) + instances * (depth + 7) + groups
+            if plan.recursive:  # the carried heads, the kept rows and the change
+                floats += 4 * instances
+            if not single_row:  # the segment soft-or's shift, exp, expm1 and product
+                floats += 4 * rows + 4 * groups
+            costs.append(
+                RuleCost(rule, instances, rows, rule_index * INDEX_BYTES, floats * plan.repeats)
+            )
+            index += rule_index * INDEX_BYTES
+            floats_total += floats * plan.repeats
+        floats_total += per_pass * plan.repeats
+    return costs, index, floats_total
+
+
+def _nsfr_costs(program: TypedProgram, atoms: AtomTable):
+    """NSFR's own tensors: joint substitutions per clause, each instance's share in every
+    head's mixture, and a (heads, G) table per chaining step."""
+    from .reasoner import NSFR_STEPS  # the count lives with the forward it governs
+
+    shapes = {rule.index: group_literals(rule, program, False) for rule in program.rules}
+    width = max((len(g.literals) for s in shapes.values() for g in s), default=1) or 1
+    heads = len({rule.head.predicate for rule in program.rules})
+    negation = any(lit.negated for rule in program.rules for lit in rule.body)
+    costs: list[RuleCost] = []
+    index = len(program.rules) * 8  # the float64 substitution count of each clause
+    index += distinct_head_atoms(program.rules, program, atoms, True) * INDEX_BYTES
+    for rule in program.rules:
+        instances = len(instance_heads(rule, program, atoms, distinct_arguments=True))
+        groups = instances * len(shapes[rule.index])
+        rows = sum(instances * g.rows_per_instance for g in shapes[rule.index])
+        rule_index = rows * (width + 1) + instances * 3
+        floats = rows * (width + 7) + 6 * groups + instances * (6 + heads)
+        costs.append(RuleCost(rule, instances, rows, rule_index * INDEX_BYTES, floats * NSFR_STEPS))
+        index += rule_index * INDEX_BYTES
+    # per step: the (heads, G) table, its scaled copy, shift and exponentials; V's soft-or
+    per_step = 4 * heads * atoms.size + 8 * atoms.size + (3 * atoms.size if negation else 0)
+    floats = sum(c.activation_floats for c in costs) + per_step * NSFR_STEPS
+    return costs, index, floats
 
 
 def check_budget(report: CostReport, max_memory: int, batch_size: int) -> None:

@@ -15,6 +15,7 @@ Python loop.
 from __future__ import annotations
 
 import bisect
+import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -36,8 +37,12 @@ class AtomTable:
 
     @classmethod
     def build(cls, program: TypedProgram) -> AtomTable:
+        """Every predicate's atoms, except valuations that no rule reads (never evaluated)."""
+        read = {literal.predicate for rule in program.rules for literal in rule.body}
         offsets, shapes, next_offset = {}, {}, 2
         for predicate in program.predicates.values():
+            if predicate.kind == "valuation" and predicate.name not in read:
+                continue
             shape = tuple(program.domain_size(t) for t in predicate.arg_types)
             offsets[predicate.name] = next_offset
             shapes[predicate.name] = shape
@@ -48,6 +53,8 @@ class AtomTable:
         return math.prod(self.shapes[predicate])
 
     def atoms_of(self, predicate: str) -> range:
+        if predicate not in self.offsets:
+            raise KeyError(self._absent(predicate))
         start = self.offsets[predicate]
         return range(start, start + self.count(predicate))
 
@@ -55,6 +62,15 @@ class AtomTable:
         return self.offsets[predicate] + int(
             np.ravel_multi_index(constants, self.shapes[predicate]) if constants else 0
         )
+
+    def _absent(self, predicate: str) -> str:
+        known = self.program.predicates.get(predicate)
+        if known is not None and known.kind == "valuation":
+            return (
+                f"valuation `{known.indicator}` is read by no rule, so the program neither "
+                "grounds nor evaluates it; use it in a rule body to get its values"
+            )
+        return f"the program has no predicate `{predicate}`"
 
     def predicate_of(self, atom: int) -> str:
         """The predicate whose block holds a (non-constant) atom index."""
@@ -166,15 +182,44 @@ def head_assignments(rule: Rule, program: TypedProgram) -> int:
     return math.prod(program.domain_size(rule.variable_type(v)) for v in rule.head_variables)
 
 
-def ground_rule(
-    rule: Rule, program: TypedProgram, atoms: AtomTable, factorise: bool = True
-) -> GroundRule:
-    head_vars = rule.head_variables
-    head_sizes = [program.domain_size(rule.variable_type(v)) for v in head_vars]
-    instances = math.prod(head_sizes)
+def _head_values(rule: Rule, program: TypedProgram) -> tuple[dict[str, np.ndarray], int]:
+    head_sizes = [program.domain_size(rule.variable_type(v)) for v in rule.head_variables]
     head_grid = _grid(head_sizes)  # (len(head_vars), instances)
-    head_values = {v: head_grid[i] for i, v in enumerate(head_vars)}
+    return {v: head_grid[i] for i, v in enumerate(rule.head_variables)}, math.prod(head_sizes)
+
+
+def instance_heads(
+    rule: Rule, program: TypedProgram, atoms: AtomTable, distinct_arguments: bool = False
+) -> np.ndarray:
+    """The head atom of each instance; with `distinct_arguments` (NSFR), only instances
+    whose head repeats no constant."""
+    values, count = _head_values(rule, program)
+    heads = _atom_indices(rule.head, values, atoms, count)
+    return heads[~_repeats(rule.head, values, count)] if distinct_arguments else heads
+
+
+def distinct_head_atoms(
+    rules, program: TypedProgram, atoms: AtomTable, distinct_arguments: bool = False
+) -> int:
+    """How many distinct atoms the instances of `rules` derive (for exact cost estimates)."""
+    heads = [instance_heads(rule, program, atoms, distinct_arguments) for rule in rules]
+    return len(np.unique(np.concatenate(heads))) if heads else 0
+
+
+def ground_rule(
+    rule: Rule,
+    program: TypedProgram,
+    atoms: AtomTable,
+    factorise: bool = True,
+    distinct_arguments: bool = False,
+) -> GroundRule:
+    """The rule's instances and their body rows. With `distinct_arguments`, as NSFR has
+    no atom that repeats a constant, such a body atom reads FALSE and such a head has
+    no instance."""
+    head_vars = rule.head_variables
+    head_values, instances = _head_values(rule, program)
     heads = _atom_indices(rule.head, head_values, atoms, instances)
+    kept = ~_repeats(rule.head, head_values, instances) if distinct_arguments else None
     groups = []
     for shape in group_literals(rule, program, factorise):
         sizes = [program.domain_size(rule.variable_type(v)) for v in shape.variables]
@@ -183,10 +228,31 @@ def ground_rule(
         values = {v: np.repeat(head_values[v], shape.rows_per_instance) for v in head_vars}
         values |= {v: np.tile(inner[i], instances) for i, v in enumerate(shape.variables)}
         columns = [_atom_indices(lit, values, atoms, rows) for lit in shape.literals]
+        if distinct_arguments:
+            columns = [
+                np.where(_repeats(lit, values, rows), FALSE, column)
+                for lit, column in zip(shape.literals, columns, strict=True)
+            ]
         matrix = np.stack(columns, axis=1) if columns else np.zeros((rows, 0), np.int64)
+        if kept is not None:
+            width = matrix.shape[1]
+            per_instance = matrix.reshape(instances, shape.rows_per_instance, width)
+            matrix = per_instance[kept].reshape(int(kept.sum()) * shape.rows_per_instance, width)
         negated = tuple(lit.negated for lit in shape.literals)
         groups.append(GroundGroup(matrix, negated, shape.rows_per_instance))
-    return GroundRule(rule, heads, tuple(groups))
+    return GroundRule(rule, heads if kept is None else heads[kept], tuple(groups))
+
+
+def _repeats(literal: Literal, values: dict[str, np.ndarray], rows: int) -> np.ndarray:
+    """Per row, whether two of the literal's arguments are the same constant."""
+    found = np.zeros(rows, dtype=bool)
+    args = literal.args
+    for i, j in itertools.combinations(range(len(args)), 2):
+        if args[i].type_name == args[j].type_name:
+            left = values[args[i].variable] if args[i].variable is not None else args[i].constant
+            right = values[args[j].variable] if args[j].variable is not None else args[j].constant
+            found |= np.broadcast_to(np.asarray(left) == np.asarray(right), (rows,))
+    return found
 
 
 def _grid(sizes: list[int]) -> np.ndarray:

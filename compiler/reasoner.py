@@ -140,7 +140,10 @@ class TensorProgram(nn.Module):
             plans = [LayerPlan(program.rules, 1, False)]
         self.layers = nn.ModuleList()
         for plan in plans:
-            ground = [ground_rule(rule, program, self.atoms, factorise) for rule in plan.rules]
+            ground = [
+                ground_rule(rule, program, self.atoms, factorise, distinct_arguments=not factorise)
+                for rule in plan.rules
+            ]
             self.layers.append(_Layer(tensorize_layer(plan, ground, self.atoms)))
         if options.semantics == "default":
             initial = [

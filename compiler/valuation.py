@@ -36,6 +36,8 @@ class ValuationCall:
 def plan_valuations(program: TypedProgram, atoms: AtomTable) -> list[ValuationCall]:
     calls = []
     for predicate in program.of_kind("valuation"):
+        if predicate.name not in atoms.offsets:  # no rule reads it
+            continue
         shape = atoms.shapes[predicate.name]
         count = atoms.count(predicate.name)
         grid = np.indices(shape, dtype=np.int64).reshape(len(shape), -1) if shape else ()

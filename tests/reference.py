@@ -199,20 +199,32 @@ def nsfr_values(
         plans.append((rule, head_only, list(assignments(body_only, checked))))
     substitutions = max(len(subs) for _, _, subs in plans)  # S, shared by all clauses
     length = max(max(len(rule.body), 1) for rule in rules)  # L, shared by all clauses
+
+    def atom_index(atom: ast.Atom, theta: Mapping[str, str]) -> int | None:
+        """NSFR has no atom that repeats a constant (`p(a, a)`): it reads as FALSE."""
+        constants = [theta[t.name] if isinstance(t, ast.Variable) else t.name for t in atom.args]
+        if len(set(constants)) < len(constants):
+            return None
+        return index[ground_atom(atom, theta)]
+
     encodings = []
     for rule, head_only, subs in plans:
         tensor = torch.full((len(atoms), substitutions, length), false, dtype=torch.long)
         for theta in assignments(head_only, checked):
-            g = index[ground_atom(rule.head, theta)]
+            g = atom_index(rule.head, theta)
+            if g is None:
+                continue
             for s, extra in enumerate(subs):
-                row = [index[ground_atom(lit.atom, {**theta, **extra})] for lit in rule.body]
+                row = [atom_index(lit.atom, {**theta, **extra}) for lit in rule.body]
+                row = [false if i is None else i for i in row]
                 tensor[g, s] = torch.tensor(row + [true] * (length - len(row)))
         encodings.append(tensor)
     batch = next(iter(valuation.values())).shape[0]
     values = torch.zeros(batch, len(atoms), dtype=torch.float64)
     values[:, true] = 1.0
     for name, column in valuation.items():
-        values[:, index[name]] = column
+        if name in index:  # a valuation no rule reads has no atoms
+            values[:, index[name]] = column
     mixing = torch.softmax(weights.double(), dim=1)
     for _ in range(steps):
         clause_values = torch.stack(

@@ -98,7 +98,7 @@ def test_crisp_reading_is_the_least_model_of_the_kept_rules(program: RandomProgr
             for name, v in zip(program.valuation_atoms(), rows[b].tolist(), strict=True)
             if v > 0.5
         }
-        model = least_model(reference, facts)
+        model = least_model(reference, facts) & set(names)  # unread valuations have no atoms
         assert {names[i] for i in range(2, len(names)) if values[b, i] > 0.5} == model
 
 

@@ -79,3 +79,27 @@ def test_estimated_index_bytes_match_the_buffers(tmp_path: Path) -> None:
     assert report.index_bytes == actual
     assert [cost.rows for cost in report.rules] == [6 + 0, 2, 2 + 3 * 2 + 3 * 2]
     assert program(torch.rand(4, 6)).shape == (4, program.atoms.size)
+
+
+@pytest.mark.parametrize("semantics", ["default", "nsfr"])
+def test_estimated_index_bytes_match_the_buffers_of_recursion_and_nsfr(
+    tmp_path: Path, semantics: str
+) -> None:
+    text = (
+        ":- type n = [a, b, c, d].\n"
+        ':- valuation edge(n, n) = "vals.py".\n:- valuation unused(n, n) = "vals.py".\n'
+        "path(X, Y) :- edge(X, Y).\npath(X, Y) :- edge(X, Z), path(Z, Y).\n"
+        "far(X) :- path(X, Y), not edge(X, Y).\n"
+    )
+    (tmp_path / "vals.py").write_text(
+        "def edge(obs, x, y):\n    return obs[:, x * 4 + y]\n"
+        "def unused(obs, x, y):\n    raise AssertionError('a valuation no rule reads is called')\n"
+    )
+    path = tmp_path / "program.pl"
+    path.write_text(text)
+    report = estimate(lower_file(str(path)), semantics)
+    program = compile_file(str(path), semantics=semantics)
+    actual = sum(b.numel() * b.element_size() for b in program.buffers())
+    assert report.index_bytes == actual
+    assert report.atoms == program.atoms.size == 2 + 16 + 16 + 4  # no `unused` atoms
+    assert program(torch.rand(3, 16)).shape == (3, program.atoms.size)
