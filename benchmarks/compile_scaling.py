@@ -1,5 +1,7 @@
 """Compile time, index memory, forward memory and forward time as the object count grows,
-side by side with NSFR's dense (C, G, S, L) encoding, plus the MeetingRoom program.
+side by side with NSFR's dense (C, G, S, L) encoding, plus the MeetingRoom program; then
+what an unused valuation, a recursive rule in a 200-rule program and a transitive
+closure cost.
 
     python benchmarks/compile_scaling.py            # n = 10, 100, 1,000, 10,000
     python benchmarks/compile_scaling.py --sizes 10 100 --batch 256
@@ -39,10 +41,22 @@ def alive(obs, enemy):
 
 def calm(obs, player):
     return obs[:, :1] * 0 + 0.5
+
+def aligned(obs, first, second):
+    return obs[:, first] * obs[:, second]
+"""
+
+WIDE_VALUATIONS = """
+def v(obs, x):
+    return obs[:, x]
+
+def e(obs, x, y):
+    return obs[:, 20 + (x * 7 + y) % 20]
 """
 
 
-def rule_file(directory: Path, objects: int) -> Path:
+def rule_file(directory: Path, objects: int, unused: bool = False) -> Path:
+    """The N-enemy program; with `unused`, it also declares `aligned/2`, which no rule reads."""
     enemies = ", ".join(f"e{i}" for i in range(objects))
     text = f"""
 :- type player = [p1].
@@ -50,12 +64,13 @@ def rule_file(directory: Path, objects: int) -> Path:
 :- valuation close(player, enemy) = "vals.py".
 :- valuation alive(enemy) = "vals.py".
 :- valuation calm(player) = "vals.py".
+{':- valuation aligned(enemy, enemy) = "vals.py".' if unused else ""}
 danger(P) :- close(P, E), alive(E).
 flee(P) :- danger(P).
 collect(P) :- calm(P), not danger(P).
 """
     (directory / "vals.py").write_text(VALUATIONS)
-    path = directory / f"enemies_{objects}.pl"
+    path = directory / f"enemies_{objects}{'_unused' if unused else ''}.pl"
     path.write_text(text)
     return path
 
@@ -171,6 +186,90 @@ def meetingroom_forward(batch: int) -> tuple[float, float]:
     return results[0], results[1]
 
 
+def unused_valuation(objects: int, batch: int, directory: Path) -> None:
+    """The N-enemy program with and without an unused `aligned(enemy, enemy)`."""
+    print(f"\nN = {objects:,} enemies, batch {batch}: an unused binary valuation")
+    obs = torch.rand(batch, 2 * objects)
+    for unused in (False, True):
+        path = rule_file(directory, objects, unused)
+        start = time.perf_counter()
+        program = compile_file(str(path))
+        compile_seconds = time.perf_counter() - start
+        index = sum(b.numel() * b.element_size() for b in program.buffers())
+        with torch.no_grad():
+            forward = timed(lambda program=program: program(obs))
+        label = "with aligned/2" if unused else "without"
+        print(
+            f"  {label:>15}: {program.atoms.size:,} atoms, compile {compile_seconds * 1e3:.1f} ms, "
+            f"index {format_bytes(index)}, forward {forward * 1e3:.2f} ms"
+        )
+
+
+def wide_program(directory: Path, recursive: bool) -> Path:
+    """200 rules over 20 objects in 40 predicates, 5 per predicate, 8 layers deep; with
+    `recursive`, one more rule makes `p17` recursive."""
+    objects = ", ".join(f"o{i}" for i in range(20))
+    lines = [f":- type obj = [{objects}].", ':- valuation v(obj) = "wide.py".']
+    lines.append(':- valuation e(obj, obj) = "wide.py".')
+    for head in range(40):
+        below = [f"p{b}" for b in range(max(0, head - 5 - head % 5), head - head % 5)]
+        for k in range(5):
+            reads = below[k % len(below)] if below else "v"
+            if k % 2:
+                lines.append(f"p{head}(X) :- e(X, Y), {reads}(Y).")
+            else:
+                lines.append(f"p{head}(X) :- v(X), {reads}(X).")
+    if recursive:
+        lines.append("p17(X) :- e(X, Y), p17(Y).")
+    (directory / "wide.py").write_text(WIDE_VALUATIONS)
+    path = directory / f"wide_{'recursive' if recursive else 'plain'}.pl"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def recursive_rule(batch: int, directory: Path) -> None:
+    """Forward time of a 200-rule program before and after one rule makes it recursive."""
+    print(f"\n200-rule program, batch {batch}: one recursive rule added")
+    obs = (torch.rand(batch, 40) > 0.5).float()
+    results = {}
+    for recursive in (False, True):
+        program = compile_file(str(wide_program(directory, recursive)))
+        with torch.no_grad():
+            results[recursive] = timed(lambda program=program: program(obs), repeats=20)
+            program(obs)
+        rules = len(program.program.rules)
+        print(
+            f"  {rules} rules: {len(program.layers)} layers, passes {program.last_passes}, "
+            f"forward {results[recursive] * 1e3:.2f} ms"
+        )
+    print(f"  after / before: {results[True] / results[False]:.2f}×")
+
+
+def transitive_closure(length: int, directory: Path) -> None:
+    """`d(X, Y) :- e(X, Y). d(X, Y) :- d(X, Z), d(Z, Y).` over a chain of `length` nodes."""
+    nodes = ", ".join(f"c{i}" for i in range(length))
+    (directory / "chain.py").write_text(f"def e(obs, x, y):\n    return obs[:, x * {length} + y]\n")
+    path = directory / "chain.pl"
+    path.write_text(
+        f':- type n = [{nodes}].\n:- valuation e(n, n) = "chain.py".\n'
+        "1.0 :: d(X, Y) :- e(X, Y).\n1.0 :: d(X, Y) :- d(X, Z), d(Z, Y).\n"
+    )
+    program = compile_file(str(path))
+    obs = torch.zeros(1, length * length)
+    for i in range(length - 1):
+        obs[0, i * length + i + 1] = 1.0
+    with torch.no_grad():
+        seconds = timed(lambda: program(obs))
+        closure = program.values_of(program(obs), "d").view(length, length) > 0.5
+    expected = torch.triu(torch.ones(length, length, dtype=torch.bool), diagonal=1)
+    verdict = "the least model" if torch.equal(closure, expected) else "NOT the least model"
+    print(
+        f"\ntransitive closure of a {length}-node chain: {seconds * 1e3:.1f} ms, passes "
+        f"{program.last_passes} (cap {program.layers[-1].repeats:,}), "
+        f"{int(closure.sum()):,} true atoms, {verdict}"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[10, 100, 1_000, 10_000])
@@ -217,6 +316,10 @@ def main() -> None:
         f"MeetingRoom forward at batch {args.batch} (no grad): meetingroom.pl {meta * 1e3:.3f} ms, "
         f"meetingroom_flat.pl {flat * 1e3:.3f} ms"
     )
+    with tempfile.TemporaryDirectory() as folder:
+        unused_valuation(1_000, args.batch, Path(folder))
+        recursive_rule(256, Path(folder))
+        transitive_closure(40, Path(folder))
 
 
 if __name__ == "__main__":

@@ -24,6 +24,7 @@ from .ir import Rule, TypedProgram
 from .tensorize import plan_layers
 
 INDEX_BYTES = 8  # int64
+RUNTIME_BYTES = 16 * 2**20  # what compiling and a first backward keep whatever the program
 FLOAT_BYTES = 4  # float32
 _UNITS = {"": 1, "k": 2**10, "m": 2**20, "g": 2**30, "t": 2**40}
 
@@ -53,7 +54,7 @@ class CostReport:
     activation_bytes: int  # per batch element
 
     def total_bytes(self, batch_size: int) -> int:
-        return self.index_bytes + batch_size * self.activation_bytes
+        return RUNTIME_BYTES + self.index_bytes + batch_size * self.activation_bytes
 
     def most_expensive(self, count: int = 3) -> list[RuleCost]:
         key = lambda cost: cost.index_bytes + cost.activation_floats * FLOAT_BYTES  # noqa: E731
@@ -69,7 +70,8 @@ def estimate(program: TypedProgram, semantics: str = "default", recursion_steps=
     atoms = AtomTable.build(program)
     valuations = [p for p in program.of_kind("valuation") if p.name in atoms.offsets]
     index = sum(atoms.count(p.name) * p.arity * INDEX_BYTES for p in valuations)
-    activation = atoms.size + sum(atoms.count(p.name) for p in valuations)
+    # V0, its valuation blocks, and V0's gradient (valuations may be neural)
+    activation = 2 * atoms.size + sum(atoms.count(p.name) for p in valuations)
     if semantics == "default":
         costs, layer_index, layer_floats = _default_costs(program, atoms, recursion_steps)
         layers = len(plan_layers(program, recursion_steps))
@@ -102,8 +104,8 @@ def _default_costs(program: TypedProgram, atoms: AtomTable, recursion_steps):
         per_instance = depth + (3 if plan.recursive else 2)
         heads = distinct_head_atoms(plan.rules, program, atoms)
         index += heads * INDEX_BYTES * (2 if plan.recursive else 1)
-        # per pass: the negated copy and the new values
-        per_pass = (2 * atoms.size if negation else 0) + atoms.size
+        # per pass: the negated copy and the new values, and the values' gradient
+        per_pass = (2 * atoms.size if negation else 0) + 2 * atoms.size
         for rule in plan.rules:
             instances = head_assignments(rule, program)
             groups = instances * len(shapes[rule.index])
@@ -143,8 +145,9 @@ def _nsfr_costs(program: TypedProgram, atoms: AtomTable):
         floats = rows * (width + 7) + 6 * groups + instances * (6 + heads)
         costs.append(RuleCost(rule, instances, rows, rule_index * INDEX_BYTES, floats * NSFR_STEPS))
         index += rule_index * INDEX_BYTES
-    # per step: the (heads, G) table, its scaled copy, shift and exponentials; V's soft-or
-    per_step = 4 * heads * atoms.size + 8 * atoms.size + (3 * atoms.size if negation else 0)
+    # per step, live at the peak: two (heads, G) tables (saved for the backward, then
+    # their gradients) and V's soft-or with its gradients (measured: nsfr_memory.py)
+    per_step = 2 * heads * atoms.size + 4 * atoms.size + (2 * atoms.size if negation else 0)
     floats = sum(c.activation_floats for c in costs) + per_step * NSFR_STEPS
     return costs, index, floats
 
@@ -220,6 +223,7 @@ def render(report: CostReport, batch_size: int) -> str:
         f"index memory: {format_bytes(report.index_bytes)}",
         f"activations:  {format_bytes(report.activation_bytes)} per batch element, "
         f"{format_bytes(report.activation_bytes * batch_size)} at batch size {batch_size}",
+        f"runtime:      {format_bytes(RUNTIME_BYTES)} (compiler and autograd, any program)",
         f"estimated total at batch size {batch_size}: "
         f"{format_bytes(report.total_bytes(batch_size))}",
     ]

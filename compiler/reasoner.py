@@ -3,22 +3,22 @@
 `TensorProgram(obs)` returns the truth value of every ground atom, shape (B, G). Each
 layer gathers body atoms, multiplies them (soft-and), soft-ors rows within a group,
 multiplies groups and the rule weight, and soft-ors instances into their head atom. The
-soft-or is a per-sample log-sum-exp with temperature γ, computed by segment reductions
-(`scatter_reduce` amax, then a sum of exponentials); no value depends on another sample.
+soft-or is γ·log(1 + Σ(e^{x/γ} − 1)) per sample, by segment reductions: exactly 0 on
+zeros and exact on crisp inputs. A recursive component's layer repeats until its heads
+stop changing (per batch row, so rows stay independent), at most `recursion_steps`.
 
 Rule weights (default semantics): one learnable logit per rule, weight = sigmoid(logit),
 initialised from the rule's `w ::` or `default_weight`. A rule instance's value is
 weight × Π group values. Negation is `1 - v`. Every soft-or result is clamped to at most
-1: γ·logsumexp exceeds the maximum by up to γ·ln n, and through a recursive layer such
-excess would compound; the clamp keeps every truth value in [0, 1].
+1, as several rows near 1 exceed it by up to γ·ln k.
 
 `semantics="nsfr"` reproduces NSFR instead: W of shape (heads × rules) from N(0, 1),
-each row softmaxed over all rules, clause values soft-or'ed over each rule's joint
-substitutions, rows combined by soft-or and `V ← softor(V, r(V))` twice, without NSFR's
-batch-coupled rescale. NSFR's dense (C, G, S, L) tensor pads body positions with TRUE
-and missing substitutions with FALSE rows, and those pads read V[TRUE] and V[FALSE],
-which drift from 1 and 0 after the first step; the sparse form adds the same padding
-terms analytically, so the numbers agree without the dense tensor.
+each row softmaxed over all rules, clause values soft-or'ed (γ·logsumexp) over each
+rule's joint substitutions, rows combined by soft-or and `V ← softor(V, r(V))` twice,
+without NSFR's batch-coupled rescale. NSFR's dense (C, G, S, L) tensor pads body
+positions with TRUE and missing substitutions with FALSE rows, and those pads read
+V[TRUE] and V[FALSE], which drift from 1 and 0 after the first step; the sparse form adds
+the same padding terms analytically, so the numbers agree without the dense tensor.
 """
 
 from __future__ import annotations

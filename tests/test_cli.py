@@ -132,6 +132,29 @@ def test_compile_prints_the_cost_report_then_compiles() -> None:
     assert result.output.splitlines()[-1].startswith("compiled ")
 
 
+def test_compile_estimates_nsfr_mode_with_its_own_tensors(tmp_path: Path) -> None:
+    names = ", ".join(f"e{i}" for i in range(300))
+    (tmp_path / "vals.py").write_text(
+        "def close(obs, p, e):\n    return obs[:, e]\ndef alive(obs, e):\n    return obs[:, e]\n"
+    )
+    path = tmp_path / "enemies.pl"
+    path.write_text(
+        f":- type player = [p1].\n:- type enemy = [{names}].\n"
+        ':- valuation close(player, enemy) = "vals.py".\n:- valuation alive(enemy) = "vals.py".\n'
+        "danger(P) :- close(P, E), alive(E).\nflee(P) :- danger(P).\n"
+    )
+
+    def estimated(semantics: str) -> str:
+        result = run("compile", path, "--stats", "--semantics", semantics)
+        assert result.exit_code == 0, result.output
+        assert f"({semantics} semantics)" in result.output
+        return next(line for line in result.output.splitlines() if line.startswith("activations"))
+
+    assert estimated("nsfr") != estimated("default")
+    budget = run("compile", path, "--semantics", "nsfr", "--max-memory", "20MiB")
+    assert budget.exit_code == 1 and "over the budget of 20.0 MiB" in budget.output
+
+
 def test_compile_refuses_a_program_over_budget() -> None:
     result = run("compile", ROOT / "rules" / "meetingroom.pl", "--max-memory", "1KiB")
     assert result.exit_code == 1

@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import re
 
+import pytest
 import torch
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from nudge_dsl.checks import check_source
 from nudge_dsl.compiler.ir import lower
 from nudge_dsl.compiler.reasoner import CompileOptions, TensorProgram
+from nudge_dsl.source import SourceFile
 from random_programs import RandomProgram, random_programs
 from reference import nsfr_values, soft_values
 
@@ -180,3 +183,57 @@ def test_splitting_a_type_into_two(program: RandomProgram, rng) -> None:
     for name, value in specialised.items():
         if name in split.renaming:
             assert value == original[split.renaming[name]], (program.text, split.program.text)
+
+
+# --- the soft-or's gradients, nsfr's missing atoms, unread valuations ---------------------
+
+
+def small_program(text: str, functions: dict, **options) -> TensorProgram:
+    checked = check_source(SourceFile("small.pl", text), valuations=functions)
+    assert checked.ok, [d.render() for d in checked.errors]
+    return TensorProgram(lower(checked), CompileOptions(**options))
+
+
+def test_a_gradient_reaches_every_row_that_fires() -> None:
+    text = (
+        ":- type t = [a, b, c, d, e].\n:- valuation e(t).\n:- valuation f(t).\n"
+        "0.9 :: h :- e(Y), f(Y).\n"
+    )
+    program = small_program(text, {"e": lambda o, y: o[:, y], "f": lambda o, y: o[:, 5 + y]})
+    obs = torch.tensor([[0.9, 0.5, 0.2, 0.0, 0.7, 0.3, 0.8, 0.6, 1.0, 0.0]], requires_grad=True)
+    program.values_of(program(obs), "h").sum().backward()
+    grad = obs.grad[0]
+    fires = (obs[0, :5] * obs[0, 5:]).detach() > 0  # rows a, b, c fire; d and e do not
+    assert torch.all(grad[:5][fires] > 0) and torch.all(grad[5:][fires] > 0)
+    assert program.rule_logits.grad[0] > 0
+    # when no row fires yet, each row still gets the gradient of a sum: w · (its other factor)
+    obs = torch.tensor([[0.0] * 5 + [0.3, 0.8, 0.6, 1.0, 0.5]], requires_grad=True)
+    program.values_of(program(obs), "h").sum().backward()
+    expected = 0.9 * obs[0, 5:].detach()
+    assert torch.allclose(obs.grad[0, :5], expected, atol=1e-6)
+
+
+def test_nsfr_mode_has_no_atoms_that_repeat_a_constant() -> None:
+    text = ":- type t = [a, b].\n:- valuation e(t, t).\np(X, Y) :- e(X, Y).\nq(X) :- e(X, X).\n"
+    functions = {"e": lambda o, x, y: o[:, 2 * x + y]}
+    nsfr = small_program(text, functions, semantics="nsfr")
+    default = small_program(text, functions, default_weight=1.0)
+    obs = torch.ones(1, 4)
+    assert torch.all(default.values_of(default(obs), "q") > 0.99)  # the default reads e(a, a)
+    v = nsfr(obs)
+    # `e(X, X)` reads FALSE, so q is the same whatever e holds
+    assert torch.equal(nsfr.values_of(v, "q"), nsfr.values_of(nsfr(torch.zeros(1, 4)), "q"))
+    p = nsfr.values_of(v, "p").view(2, 2)
+    assert p[0, 1] > p[0, 0] + 0.5 and p[1, 0] > p[1, 1] + 0.5  # no instance derives p(a, a)
+
+
+def test_a_valuation_no_rule_reads_is_not_called_and_says_so() -> None:
+    def unread(obs, x):
+        raise AssertionError("called")
+
+    text = ":- type t = [a, b].\n:- valuation e(t).\n:- valuation u(t).\np(X) :- e(X).\n"
+    program = small_program(text, {"e": lambda o, x: o[:, x], "u": unread})
+    values = program(torch.ones(3, 2))
+    assert program.atoms.size == 2 + 2 + 2
+    with pytest.raises(KeyError, match="valuation `u/1` is read by no rule"):
+        program.values_of(values, "u")
