@@ -114,8 +114,8 @@ def _default_costs(program: TypedProgram, atoms: AtomTable, recursion_steps):
             floats = rows * (width + 1) + instances * (depth + 7) + groups
             if plan.recursive:  # the carried heads, the kept rows and the change
                 floats += 4 * instances
-            if not single_row:  # the segment soft-or's shift, exp, expm1 and product
-                floats += 4 * rows + 4 * groups
+            if not single_row:  # the segment soft-or's passing terms, and its gradient
+                floats += 2 * rows + 4 * groups
             costs.append(
                 RuleCost(rule, instances, rows, rule_index * INDEX_BYTES, floats * plan.repeats)
             )

@@ -57,15 +57,33 @@ def segment_softor(values: torch.Tensor, segment: torch.Tensor, count: int, gamm
 
     Exactly 0 on a set of zeros and exactly x on a set of zeros and one x, so crisp
     inputs give crisp outputs; at least the maximum; gradient e^{(x − value)/γ} per row.
-    Computed shifted by the segment's maximum m, as m + γ·log(Σ e^{(x−m)/γ}(1 − e^{−x/γ})
-    + e^{−m/γ}), whose terms are all non-negative (no cancellation).
     """
     index = segment.unsqueeze(0).expand(values.shape[0], -1)
-    peak = _segment_peak(values, index, count)
-    shifted = ((values - peak.gather(1, index)) / gamma).clamp(min=EXP_FLOOR)
-    terms = torch.exp(shifted) * -torch.expm1(-values / gamma)
-    floor = torch.exp((-peak / gamma).clamp(min=EXP_FLOOR))
-    return peak + gamma * torch.log(floor.scatter_add(1, index, terms))
+    return _SegmentSoftOr.apply(values, index, count, gamma)
+
+
+class _SegmentSoftOr(torch.autograd.Function):
+    """The soft-or with a hand-written backward, which keeps only the rows and the result
+    (the rows are kept for the product's backward anyway)."""
+
+    @staticmethod
+    def forward(ctx, values, index, count, gamma):
+        # shifted by the segment's maximum m: m + γ·log(Σ e^{(x−m)/γ}(1 − e^{−x/γ}) + e^{−m/γ}),
+        # whose terms are all non-negative, so nothing cancels
+        peak = _segment_peak(values, index, count)
+        shifted = ((values - peak.gather(1, index)) / gamma).clamp(min=EXP_FLOOR)
+        terms = torch.exp(shifted) * -torch.expm1(-values / gamma)
+        floor = torch.exp((-peak / gamma).clamp(min=EXP_FLOOR))
+        result = peak + gamma * torch.log(floor.scatter_add(1, index, terms))
+        ctx.save_for_backward(values, index, result)
+        ctx.gamma = gamma
+        return result
+
+    @staticmethod
+    def backward(ctx, grad):
+        values, index, result = ctx.saved_tensors
+        share = torch.exp(((values - result.gather(1, index)) / ctx.gamma).clamp(min=EXP_FLOOR))
+        return grad.gather(1, index) * share, None, None, None
 
 
 def segment_logsumexp(values: torch.Tensor, segment: torch.Tensor, count: int, gamma: float):
