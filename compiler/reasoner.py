@@ -35,7 +35,7 @@ from .cost import check_budget, estimate, format_bytes
 from .grounding import FALSE, TRUE, AtomNames, AtomTable, ground_rule, group_literals
 from .ir import TypedProgram, lower_file
 from .tensorize import LayerBuffers, LayerPlan, plan_layers, tensorize_layer
-from .valuation import ValuationCall, evaluate, plan_valuations
+from .valuation import ValuationCall, check_range, evaluate, plan_valuations
 
 SEMANTICS = ("default", "nsfr")
 NSFR_STEPS = 2
@@ -84,6 +84,13 @@ class _SegmentSoftOr(torch.autograd.Function):
         values, index, result = ctx.saved_tensors
         share = torch.exp(((values - result.gather(1, index)) / ctx.gamma).clamp(min=EXP_FLOOR))
         return grad.gather(1, index) * share, None, None, None
+
+
+def segment_max(values: torch.Tensor, segment: torch.Tensor, count: int) -> torch.Tensor:
+    """The maximum over each segment, per sample; its gradient goes to the largest rows."""
+    index = segment.unsqueeze(0).expand(values.shape[0], -1)
+    empty = values.new_zeros(values.shape[0], count)
+    return empty.scatter_reduce(1, index, values, reduce="amax", include_self=False)
 
 
 def segment_logsumexp(values: torch.Tensor, segment: torch.Tensor, count: int, gamma: float):
@@ -179,8 +186,13 @@ class TensorProgram(nn.Module):
 
     @property
     def rule_weights(self) -> torch.Tensor:
-        """The weight of each rule in [0, 1], in rule-file order (default semantics)."""
-        return torch.sigmoid(self.rule_logits)
+        """The weight of each rule in [0, 1], in rule-file order (default semantics).
+
+        sigmoid(logit), computed from the near side: a logit of 18.4 gives exactly 1 in
+        float32 and still a gradient (about 1e-8), where `torch.sigmoid` gives 0.
+        """
+        logits = self.rule_logits
+        return torch.where(logits >= 0, 1 - torch.sigmoid(-logits), torch.sigmoid(logits))
 
     def _init_nsfr(self, seed: int) -> None:
         heads = list(dict.fromkeys(rule.head.predicate for rule in self.program.rules))
@@ -217,7 +229,10 @@ class TensorProgram(nn.Module):
             blocks.append(evaluate(call, obs, arguments, dtype, self.debug, truth))
         filled = sum(block.shape[1] for block in blocks)
         blocks.append(torch.zeros(batch, self.atoms.size - filled, dtype=dtype, device=obs.device))
-        return torch.cat(blocks, dim=1)
+        values = torch.cat(blocks, dim=1)
+        if not self.debug:  # debug mode checked each block already
+            check_range(self.valuations, blocks[2:-1], values[:, 2:filled])
+        return values
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         return self.reason(self.initial_values(obs))
@@ -263,13 +278,12 @@ class TensorProgram(nn.Module):
         return values, count
 
     def _heads(self, layer: _Layer, values: torch.Tensor, weights: torch.Tensor, carried=None):
-        """(B, H): the layer's head atoms, soft-or'ed over their instances (and `carried`)."""
+        """(B, H): the layer's head atoms over their instances (and `carried`): a soft-or,
+        or in a recursive layer the maximum (idempotent, so a cycle cannot lift itself)."""
         extended = torch.cat([values, 1 - values], dim=1) if layer.uses_negation else values
         rows = _gathered(extended, layer.row_atoms).prod(dim=-1)
-        if layer.single_row_groups:
-            groups = rows
-        else:
-            groups = segment_softor(rows, layer.row_group, layer.groups, self.gamma).clamp(max=1)
+        combine = segment_max if layer.recursive else self._softor
+        groups = rows if layer.single_row_groups else combine(rows, layer.row_group, layer.groups)
         if not layer.groups_are_instances:
             groups = torch.cat([groups, groups.new_ones(len(groups), 1)], dim=1)  # the padding 1
             groups = _gathered(groups, layer.instance_groups).prod(dim=-1)
@@ -278,7 +292,10 @@ class TensorProgram(nn.Module):
         if carried is not None:
             instances = torch.cat([instances, carried], dim=1)
             slots = layer.carried_slot
-        return segment_softor(instances, slots, len(layer.head_atoms), self.gamma).clamp(max=1)
+        return combine(instances, slots, len(layer.head_atoms))
+
+    def _softor(self, values: torch.Tensor, segment: torch.Tensor, count: int) -> torch.Tensor:
+        return segment_softor(values, segment, count, self.gamma).clamp(max=1)
 
     def _nsfr_forward(self, values: torch.Tensor) -> torch.Tensor:
         (layer,) = self.layers

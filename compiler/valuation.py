@@ -83,6 +83,23 @@ def evaluate(
     return result
 
 
+def check_range(
+    calls: list[ValuationCall], blocks: list[torch.Tensor], together: torch.Tensor
+) -> None:
+    """Raise if any valuation value is NaN or outside [0, 1], naming the valuation.
+
+    One reduction and one read over all valuation atoms; the soft-or of a negative
+    value is NaN, so an out-of-range valuation must not pass silently.
+    """
+    if together.numel() == 0:
+        return
+    low, high = torch.stack(torch.aminmax(together.detach())).tolist()
+    if low >= 0.0 and high <= 1.0:  # False for NaN too
+        return
+    for call, block in zip(calls, blocks, strict=True):
+        _check_values(call, block.detach())
+
+
 def _check_values(call: ValuationCall, values: torch.Tensor) -> None:
     if torch.isnan(values).any():
         rows = torch.isnan(values).any(dim=1).nonzero().flatten()[:5].tolist()

@@ -194,9 +194,21 @@ def nsfr_values(
     for rule in rules:
         variables = rule_variables(rule, checked)
         head_vars = {t.name for t in rule.head.args if isinstance(t, ast.Variable)}
-        body_only = {n: t for n, t in variables.items() if n not in head_vars}
+        types = checked.symbols.types
+        # as in the compiler, a variable of a one-constant type is that constant
+        fixed = {n: types[t][0] for n, t in variables.items() if len(types[t]) == 1}
+        body_only = {n: t for n, t in variables.items() if n not in head_vars | set(fixed)}
         head_only = {n: t for n, t in variables.items() if n in head_vars}
-        plans.append((rule, head_only, list(assignments(body_only, checked))))
+        # NSFR substitutes distinct constants for a body's variables (permutations)
+        subs = [
+            {**theta, **fixed}
+            for theta in assignments(body_only, checked)
+            if all(
+                theta[a] != theta[b] or body_only[a] != body_only[b]
+                for a, b in itertools.combinations(sorted(body_only), 2)
+            )
+        ]
+        plans.append((rule, head_only, subs))
     substitutions = max(len(subs) for _, _, subs in plans)  # S, shared by all clauses
     length = max(max(len(rule.body), 1) for rule in rules)  # L, shared by all clauses
 

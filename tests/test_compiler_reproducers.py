@@ -86,16 +86,41 @@ def test_reproducer_matches_its_golden_values_and_the_answer_set(path: Path) -> 
 
 
 def test_unrelated_recursion_does_not_change_the_closure() -> None:
-    def closure(name: str) -> list[str]:
-        return [
-            line
-            for line in (GOLDEN / f"{name}.expected").read_text().splitlines()
-            if line.startswith("d0(")
-        ]
+    results = {}
+    for name in ("transitive_closure", "unrelated_recursion"):
+        text = (GOLDEN / f"{name}.pl").read_text()
+        program = as_oracle_program(text)
+        compiled, values = evaluate(text, facts_of(text, program), program)
+        results[name] = (compiled.values_of(values[None], "d0"), compiled.last_passes)
+    closure, passes = results["transitive_closure"]
+    beside, passes_beside = results["unrelated_recursion"]
+    assert torch.equal(closure, beside)
+    assert passes_beside[:2] == passes  # the closure's own layers, then d3's single pass
+    assert passes_beside[2] == 1
 
-    assert closure("unrelated_recursion") == closure("transitive_closure")
-    passes = (GOLDEN / "unrelated_recursion.expected").read_text().splitlines()[0]
-    assert passes == "passes per layer: 1, 3, 1"  # the closure's 3, d3's 1, and no more
+
+def test_a_converged_row_keeps_its_values_while_others_repeat() -> None:
+    # with a tolerance of 0.1, row 0 (a chain of weak edges) settles after one pass
+    # alone; row 1 (a chain of certain edges) needs ten
+    names = [f"n{i}" for i in range(11)]
+    text = (
+        f":- type t = [{', '.join(names)}].\n:- valuation e(t, t).\n"
+        "1.0 :: path(X, Y) :- e(X, Y).\n1.0 :: path(X, Y) :- e(X, Z), path(Z, Y).\n"
+    )
+    size = len(names)
+    functions = {"e": lambda obs, x, y: obs[:, x * size + y]}
+    checked = check_source(SourceFile("rows.pl", text), valuations=functions)
+    compiled = TensorProgram(lower(checked), CompileOptions(fixpoint_tolerance=0.1))
+    obs = torch.zeros(2, size * size)
+    for i in range(10):
+        obs[0, i * size + i + 1] = 0.3
+        obs[1, i * size + i + 1] = 1.0
+    with torch.no_grad():
+        alone = compiled(obs[:1])
+        assert compiled.last_passes[-1] == 1
+        together = compiled(obs)
+        assert compiled.last_passes[-1] == 10
+    assert torch.equal(together[:1], alone)
 
 
 def wide_program(constants: int, negations: int) -> tuple[str, dict]:

@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from nudge_dsl.checks import check_source
 from nudge_dsl.compiler.ir import lower
 from nudge_dsl.compiler.reasoner import CompileOptions, TensorProgram
+from nudge_dsl.compiler.valuation import ValuationError
 from nudge_dsl.source import SourceFile
 from random_programs import RandomProgram, random_programs
 from reference import nsfr_values, soft_values
@@ -237,3 +238,36 @@ def test_a_valuation_no_rule_reads_is_not_called_and_says_so() -> None:
     assert program.atoms.size == 2 + 2 + 2
     with pytest.raises(KeyError, match="valuation `u/1` is read by no rule"):
         program.values_of(values, "u")
+
+
+def test_nsfr_mode_substitutes_distinct_constants_for_body_variables() -> None:
+    text = ":- type t = [a, b, c].\n:- valuation e(t).\n:- valuation f(t).\nq :- e(X), f(Y).\n"
+    functions = {"e": lambda o, x: o[:, x], "f": lambda o, y: o[:, 3 + y]}
+    nsfr = small_program(text, functions, semantics="nsfr")
+    assert nsfr.nsfr_substitutions.tolist() == [6.0]  # permutations of 3 constants, 2 at a time
+    same = torch.tensor([[1.0, 0, 0, 1.0, 0, 0]])  # only X = Y = a would fire
+    other = torch.tensor([[1.0, 0, 0, 0, 1.0, 0]])  # X = a, Y = b fires
+    q_same = nsfr.values_of(nsfr(same), "q").item()
+    q_other = nsfr.values_of(nsfr(other), "q").item()
+    assert q_other > q_same + 0.5 and q_same < 0.1  # X = Y = a is no substitution
+
+
+def test_a_weight_of_one_is_exact_and_still_learns() -> None:
+    text = ":- type t = [a, b].\n:- valuation e(t).\n1.0 :: h(X) :- e(X).\n"
+    program = small_program(text, {"e": lambda o, x: o[:, x]})
+    assert program.rule_weights.tolist() == [1.0]
+    assert torch.equal(program.values_of(program(torch.ones(1, 2)), "h"), torch.ones(1, 2))
+    optimiser = torch.optim.Adam(program.parameters(), lr=0.05)
+    for _ in range(200):
+        optimiser.zero_grad()
+        program.values_of(program(torch.ones(4, 2)), "h").sum().backward()
+        optimiser.step()
+    assert program.rule_weights.item() < 0.1
+
+
+@pytest.mark.parametrize("bad", [-0.2, 1.5, float("nan")])
+def test_a_valuation_outside_zero_one_is_an_error_not_a_nan(bad: float) -> None:
+    text = ":- type t = [a, b].\n:- valuation e(t).\n:- valuation u.\nh :- e(Y).\nk :- u, not h.\n"
+    program = small_program(text, {"e": lambda o, y: o[:, y], "u": lambda o: o[:, 0] * 0 + 1})
+    with pytest.raises(ValuationError, match=r"small.pl:2:14: valuation `e/1`"):
+        program(torch.tensor([[bad, 0.0]]))
