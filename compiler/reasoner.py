@@ -70,11 +70,12 @@ class _SegmentSoftOr(torch.autograd.Function):
     def forward(ctx, values, index, count, gamma):
         # shifted by the segment's maximum m: m + γ·log(Σ e^{(x−m)/γ}(1 − e^{−x/γ}) + e^{−m/γ}),
         # whose terms are all non-negative, so nothing cancels
-        peak = _segment_peak(values, index, count)
-        shifted = ((values - peak.gather(1, index)) / gamma).clamp(min=EXP_FLOOR)
-        terms = torch.exp(shifted) * -torch.expm1(-values / gamma)
-        floor = torch.exp((-peak / gamma).clamp(min=EXP_FLOOR))
-        result = peak + gamma * torch.log(floor.scatter_add(1, index, terms))
+        scaled = values / gamma
+        top = _segment_peak(scaled, index, count)
+        terms = (scaled - top.gather(1, index)).clamp_(min=EXP_FLOOR).exp_()
+        terms.mul_(scaled.neg_().expm1_().neg_())  # e^{(x−m)/γ}·(1 − e^{−x/γ})
+        total = top.neg().clamp_(min=EXP_FLOOR).exp_().scatter_add_(1, index, terms)
+        result = total.log_().add_(top).mul_(gamma)
         ctx.save_for_backward(values, index, result)
         ctx.gamma = gamma
         return result
@@ -188,11 +189,10 @@ class TensorProgram(nn.Module):
     def rule_weights(self) -> torch.Tensor:
         """The weight of each rule in [0, 1], in rule-file order (default semantics).
 
-        sigmoid(logit), computed from the near side: a logit of 18.4 gives exactly 1 in
-        float32 and still a gradient (about 1e-8), where `torch.sigmoid` gives 0.
+        sigmoid(logit) in float64: a logit of 18.4 gives a weight that is exactly 1 in
+        float32 and still a gradient (about 1e-8), where a float32 sigmoid gives 0.
         """
-        logits = self.rule_logits
-        return torch.where(logits >= 0, 1 - torch.sigmoid(-logits), torch.sigmoid(logits))
+        return torch.sigmoid(self.rule_logits.double()).to(self.rule_logits.dtype)
 
     def _init_nsfr(self, seed: int) -> None:
         heads = list(dict.fromkeys(rule.head.predicate for rule in self.program.rules))

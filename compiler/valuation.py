@@ -93,8 +93,8 @@ def check_range(
     """
     if together.numel() == 0:
         return
-    low, high = torch.stack(torch.aminmax(together.detach())).tolist()
-    if low >= 0.0 and high <= 1.0:  # False for NaN too
+    low, high = torch.aminmax(together.detach())
+    if float(low) >= 0.0 and float(high) <= 1.0:  # False for NaN too
         return
     for call, block in zip(calls, blocks, strict=True):
         _check_values(call, block.detach())
