@@ -70,12 +70,11 @@ class _SegmentSoftOr(torch.autograd.Function):
     def forward(ctx, values, index, count, gamma):
         # shifted by the segment's maximum m: m + γ·log(Σ e^{(x−m)/γ}(1 − e^{−x/γ}) + e^{−m/γ}),
         # whose terms are all non-negative, so nothing cancels
-        scaled = values / gamma
-        top = _segment_peak(scaled, index, count)
-        terms = (scaled - top.gather(1, index)).clamp_(min=EXP_FLOOR).exp_()
-        terms.mul_(scaled.neg_().expm1_().neg_())  # e^{(x−m)/γ}·(1 − e^{−x/γ})
-        total = top.neg().clamp_(min=EXP_FLOOR).exp_().scatter_add_(1, index, terms)
-        result = total.log_().add_(top).mul_(gamma)
+        peak = _segment_peak(values, index, count)
+        terms = (values - peak.gather(1, index)).div_(gamma).clamp_(min=EXP_FLOOR).exp_()
+        terms.mul_((values / -gamma).expm1_().neg_())  # e^{(x−m)/γ}·(1 − e^{−x/γ})
+        total = (peak / -gamma).clamp_(min=EXP_FLOOR).exp_().scatter_add_(1, index, terms)
+        result = total.log_().mul_(gamma).add_(peak)  # m + γ·log(...): exactly m for one row
         ctx.save_for_backward(values, index, result)
         ctx.gamma = gamma
         return result
@@ -231,7 +230,10 @@ class TensorProgram(nn.Module):
         blocks.append(torch.zeros(batch, self.atoms.size - filled, dtype=dtype, device=obs.device))
         values = torch.cat(blocks, dim=1)
         if not self.debug:  # debug mode checked each block already
-            check_range(self.valuations, blocks[2:-1], values[:, 2:filled])
+            if check_range(self.valuations, blocks[2:-1], values[:, 2:filled]):
+                values = values.clamp(0.0, 1.0)  # float error only; more raised above
+        elif any(bool((b < 0).any() or (b > 1).any()) for b in blocks[2:-1]):
+            values = values.clamp(0.0, 1.0)
         return values
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
@@ -256,10 +258,10 @@ class TensorProgram(nn.Module):
     def _fixpoint(self, layer: _Layer, values: torch.Tensor, weights: torch.Tensor):
         """Repeat a recursive layer until no head atom changes by more than the tolerance.
 
-        Each pass soft-ors the layer's instances with the heads' values from before the
-        loop, which the component's other rules set. A batch row that has converged keeps
-        its values, so a row's result does not depend on the others. On crisp inputs the
-        pass count is the longest derivation plus one.
+        Each pass takes the maximum of the layer's instances and the heads' values from
+        before the loop, which the component's other rules set. A batch row that has
+        converged keeps its values, so a row's result does not depend on the others. On
+        crisp inputs the pass count is the longest derivation plus one.
         """
         before = values.index_select(1, layer.head_atoms)
         current = before
@@ -302,7 +304,7 @@ class TensorProgram(nn.Module):
         gamma = self.gamma
         mixing = torch.softmax(self.nsfr_weights.to(values.dtype), dim=1)  # (m, C)
         substitutions = self.nsfr_substitutions.to(values.dtype)  # S_c per clause
-        padded_rows = substitutions.max()  # S of the dense tensor
+        padded_rows = substitutions.max().clamp(min=1)  # S of the dense tensor, at least a pad
         width = layer.row_atoms.shape[1]  # L of the dense tensor
         missing = torch.log(padded_rows - substitutions[layer.instance_rule])  # -inf when none
         heads = layer.head_atoms[layer.instance_slot]

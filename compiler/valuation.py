@@ -83,21 +83,26 @@ def evaluate(
     return result
 
 
+ROUNDING = 1e-6  # how far float error may take a valuation past 0 or 1
+
+
 def check_range(
     calls: list[ValuationCall], blocks: list[torch.Tensor], together: torch.Tensor
-) -> None:
-    """Raise if any valuation value is NaN or outside [0, 1], naming the valuation.
+) -> bool:
+    """Raise if any valuation value is NaN or outside [0, 1] by more than float error,
+    naming the valuation; return whether some value is past 0 or 1 by float error.
 
-    One reduction and one read over all valuation atoms; the soft-or of a negative
+    One reduction and one read over all valuation atoms: the soft-or of a negative
     value is NaN, so an out-of-range valuation must not pass silently.
     """
     if together.numel() == 0:
-        return
-    low, high = torch.aminmax(together.detach())
-    if float(low) >= 0.0 and float(high) <= 1.0:  # False for NaN too
-        return
+        return False
+    low, high = (float(bound) for bound in torch.aminmax(together.detach()))
+    if low >= -ROUNDING and high <= 1.0 + ROUNDING:  # False for NaN too
+        return low < 0.0 or high > 1.0
     for call, block in zip(calls, blocks, strict=True):
         _check_values(call, block.detach())
+    raise AssertionError("a valuation block is out of range, but none was found")
 
 
 def _check_values(call: ValuationCall, values: torch.Tensor) -> None:
@@ -105,8 +110,8 @@ def _check_values(call: ValuationCall, values: torch.Tensor) -> None:
         rows = torch.isnan(values).any(dim=1).nonzero().flatten()[:5].tolist()
         raise ValuationError(f"{call.describe()} returned NaN (batch rows {rows})")
     low, high = values.min().item(), values.max().item()
-    if low < 0.0 or high > 1.0:
+    if low < -ROUNDING or high > 1.0 + ROUNDING:
         raise ValuationError(
-            f"{call.describe()} returned values in [{low:g}, {high:g}], outside [0, 1]; "
+            f"{call.describe()} returned values in [{low:.9g}, {high:.9g}], outside [0, 1]; "
             "truth values must be probabilities"
         )

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from nudge_dsl.checks import check_source
 from nudge_dsl.compiler.ir import lower
-from nudge_dsl.compiler.reasoner import CompileOptions, TensorProgram
+from nudge_dsl.compiler.reasoner import CompileOptions, TensorProgram, segment_softor
 from nudge_dsl.compiler.valuation import ValuationError
 from nudge_dsl.source import SourceFile
 from random_programs import RandomProgram, random_programs
@@ -271,3 +271,30 @@ def test_a_valuation_outside_zero_one_is_an_error_not_a_nan(bad: float) -> None:
     program = small_program(text, {"e": lambda o, y: o[:, y], "u": lambda o: o[:, 0] * 0 + 1})
     with pytest.raises(ValuationError, match=r"small.pl:2:14: valuation `e/1`"):
         program(torch.tensor([[bad, 0.0]]))
+
+
+@pytest.mark.parametrize("gamma", [0.001, 0.0045, 0.007, 0.01, 0.015, 0.1, 0.5])
+def test_one_value_among_zeros_comes_back_exactly_for_any_gamma(gamma: float) -> None:
+    generator = torch.Generator().manual_seed(0)
+    x = torch.rand(2000, 1, generator=generator)
+    x[:4, 0] = torch.tensor([1.0, 0.0, 0.5, 1e-7])
+    rows = torch.cat([torch.zeros(2000, 3), x], dim=1)
+    result = segment_softor(rows, torch.zeros(4, dtype=torch.long), 1, gamma)
+    assert torch.equal(result, x)
+
+
+def test_float_error_past_zero_or_one_is_clamped_not_refused() -> None:
+    text = ":- type t = [a, b].\n:- valuation e(t).\n1.0 :: h :- e(Y).\nk :- not h.\n"
+    program = small_program(text, {"e": lambda o, y: o[:, y]})
+    values = program(torch.tensor([[1.0000001, -1e-9]]))
+    assert values.min() >= 0 and values.max() <= 1
+    assert program.values_of(values, "h").item() == 1.0
+    with pytest.raises(ValuationError, match=r"in \[0, 1.00100005\]"):
+        program(torch.tensor([[1.001, 0.0]]))
+
+
+def test_nsfr_mode_with_no_substitution_at_all_stays_finite() -> None:
+    text = ":- type t = [a, b].\n:- valuation e(t).\nq :- e(X), e(Y), e(Z).\n"
+    nsfr = small_program(text, {"e": lambda o, x: o[:, x]}, semantics="nsfr")
+    assert nsfr.nsfr_substitutions.tolist() == [0.0]  # 2 constants, 3 distinct variables
+    assert torch.isfinite(nsfr(torch.rand(3, 2))).all()
