@@ -42,6 +42,7 @@ NSFR_STEPS = 2
 WEIGHT_EPSILON = 1e-8  # `1.0 ::` starts at a logit whose float32 sigmoid is exactly 1
 
 
+DIRECT_GAMMA = 1 / 700  # above it, e^{x/γ} of a truth value x ≤ 1 fits in float64
 EXP_FLOOR = -80.0  # exp below about -87 is a float32 denormal: slow, and adds nothing to a sum
 
 
@@ -64,10 +65,18 @@ def segment_softor(values: torch.Tensor, segment: torch.Tensor, count: int, gamm
 
 class _SegmentSoftOr(torch.autograd.Function):
     """The soft-or with a hand-written backward, which keeps only the rows and the result
-    (the rows are kept for the product's backward anyway)."""
+    (the rows are kept for the product's backward anyway). The forward sums in float64
+    where e^{1/γ} fits, else shifted by each segment's maximum."""
 
     @staticmethod
     def forward(ctx, values, index, count, gamma):
+        if gamma >= DIRECT_GAMMA:  # e^{1/γ} fits in float64: no shift needed
+            wide = (values.double() / gamma).expm1_()
+            total = wide.new_zeros(values.shape[0], count).scatter_add_(1, index, wide)
+            result = total.log1p_().mul_(gamma).to(values.dtype)
+            ctx.save_for_backward(values, index, result)
+            ctx.gamma = gamma
+            return result
         # shifted by the segment's maximum m: m + γ·log(Σ e^{(x−m)/γ}(1 − e^{−x/γ}) + e^{−m/γ}),
         # whose terms are all non-negative, so nothing cancels
         peak = _segment_peak(values, index, count)
