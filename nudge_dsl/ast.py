@@ -170,12 +170,16 @@ class ActionDecl:
 
 @dataclass(frozen=True)
 class OptionDecl:
-    """`:- option to_target(agent) over [north, south] with hidden = [16, 16].`"""
+    """`:- option to_door(agent) over [north, south] until at_door(agent) within 30
+    with hidden = [16, 16].`: the goal (a conjunction) and time-out (steps) are optional."""
 
     signature: Signature
     choices: tuple[Name, ...]
     keywords: tuple[Keyword, ...] = ()
     span: Span = _span()
+    goal: tuple[Literal, ...] = ()
+    timeout: int | None = None
+    timeout_span: Span = _span()
 
 
 Declaration = EnvDecl | TypeDecl | ValuationDecl | ActionDecl | OptionDecl

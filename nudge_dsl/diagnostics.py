@@ -54,11 +54,15 @@ CODES: dict[str, Code] = {
         Code("E118", Severity.ERROR, "rule for an option that its parent chooses neurally"),
         Code("E119", Severity.ERROR, "empty type"),
         Code("E120", Severity.ERROR, "argument type that cannot be inferred"),
+        Code("E121", Severity.ERROR, "goal that reads an option or action head"),
+        Code("E122", Severity.ERROR, "time-out below one step"),
         Code("W201", Severity.WARNING, "singleton variable"),
         Code("W202", Severity.WARNING, "duplicate rule"),
         Code("W203", Severity.WARNING, "unused declaration"),
         Code("W204", Severity.WARNING, "head that no rule derives"),
         Code("W205", Severity.WARNING, "constant that looks like a variable"),
+        Code("W206", Severity.WARNING, "goal that holds wherever the option is chosen"),
+        Code("W207", Severity.WARNING, "goal that can never hold"),
     )
 }
 

@@ -126,10 +126,25 @@ def _format_declaration(decl: ast.Declaration) -> str:
         return f":- valuation {format_signature(decl.signature)}{binding}."
     if isinstance(decl, ast.ActionDecl):
         return f":- action {format_signature(decl.signature)} = {decl.action.value}."
+    return _format_option(decl)
+
+
+def _format_option(decl: ast.OptionDecl) -> str:
+    """One line when it fits; otherwise `until`, `within` and `with` each on their own."""
     choices = ", ".join(choice.value for choice in decl.choices)
-    return _with_keywords(
-        f":- option {format_signature(decl.signature)} over [{choices}]", decl.keywords
-    )
+    opening = f":- option {format_signature(decl.signature)} over [{choices}]"
+    parts = []
+    if decl.goal:
+        parts.append("until " + ", ".join(format_literal(literal) for literal in decl.goal))
+    if decl.timeout is not None:
+        parts.append(f"within {decl.timeout}")
+    if decl.keywords:
+        listed = ", ".join(f"{k.name} = {format_value(k.value)}" for k in decl.keywords)
+        parts.append(f"with {listed}")
+    single = " ".join([opening, *parts]) + "."
+    if len(single) <= LINE_WIDTH:
+        return single
+    return "\n".join([opening, *(INDENT + part for part in parts)]) + "."
 
 
 def _with_keywords(opening: str, keywords: tuple[ast.Keyword, ...]) -> str:

@@ -33,7 +33,20 @@ _LEXICAL_ERRORS = {
 }
 _CLAUSE_STARTS = frozenset({"IMPLIES", "NAME", "FLOAT", "INT"})
 _KEYWORDS = frozenset(
-    {"ENV", "TYPE", "VALUATION", "ACTION", "OPTION", "OVER", "WITH", "NOT", "TRUE", "FALSE"}
+    {
+        "ENV",
+        "TYPE",
+        "VALUATION",
+        "ACTION",
+        "OPTION",
+        "OVER",
+        "UNTIL",
+        "WITHIN",
+        "WITH",
+        "NOT",
+        "TRUE",
+        "FALSE",
+    }
 )
 _PUNCTUATION = {
     "IMPLIES": ":-",
@@ -560,4 +573,14 @@ def _build_option(tree: Tree, span: Span, parser: _ClauseParser) -> ast.OptionDe
     (signature,) = _subtrees(tree, "signature")
     (name_list,) = _subtrees(tree, "name_list")
     choices = tuple(ast.Name(tok.value, _token_span(tok)) for tok in _tokens(name_list, "NAME"))
-    return ast.OptionDecl(_build_signature(signature), choices, _build_keywords(tree, parser), span)
+    goal: tuple[ast.Literal, ...] = ()
+    for goal_tree in _subtrees(tree, "goal"):
+        (body,) = _subtrees(goal_tree, "body")
+        goal = tuple(_build_literal(item) for item in body.children if isinstance(item, Tree))
+    timeout, timeout_span = None, ast.NO_SPAN
+    for timeout_tree in _subtrees(tree, "timeout"):
+        (steps,) = _tokens(timeout_tree, "INT")
+        timeout, timeout_span = int(steps.value), _token_span(steps)
+    keywords = _build_keywords(tree, parser)
+    signature_node = _build_signature(signature)
+    return ast.OptionDecl(signature_node, choices, keywords, span, goal, timeout, timeout_span)

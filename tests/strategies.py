@@ -6,7 +6,10 @@ from hypothesis import strategies as st
 
 from nudge_dsl import ast
 
-RESERVED = {"env", "type", "valuation", "action", "option", "over", "with", "not", "true", "false"}
+RESERVED = {
+    "env", "type", "valuation", "action", "option", "over", "until", "within", "with", "not",
+    "true", "false",
+}  # fmt: skip
 
 names = st.from_regex(r"[a-z][a-z0-9_]{0,6}", fullmatch=True).filter(lambda n: n not in RESERVED)
 variables = st.from_regex(r"[A-Z_][A-Za-z0-9_]{0,4}", fullmatch=True).map(ast.Variable)
@@ -45,6 +48,8 @@ declarations = st.one_of(
         signatures,
         st.lists(names.map(ast.Name), min_size=1, max_size=3).map(tuple),
         keywords,
+        goal=st.lists(literals, max_size=3).map(tuple),
+        timeout=st.one_of(st.none(), st.integers(min_value=0, max_value=10**4)),
     ),
 )
 programs = st.builds(ast.Program, st.lists(st.one_of(rules, declarations), max_size=8).map(tuple))

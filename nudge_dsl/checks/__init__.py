@@ -3,8 +3,8 @@
 Each check is a small method that reads the symbol table and appends diagnostics; a root
 cause is reported once, where it occurs, with a hint where one exists. The checks live by
 concern: `declarations` fills the symbol table and checks the declarations, `rules`
-checks each rule against it, `lints` finds what is legal but likely a mistake; `state`
-holds what they share.
+checks each rule against it, `goals` checks options' goals and time-outs, `lints`
+finds what is legal but likely a mistake; `state` holds what they share.
 """
 
 from __future__ import annotations
@@ -19,11 +19,13 @@ from nudge_dsl.parser import ParseResult, parse
 from nudge_dsl.source import SourceFile
 
 from .declarations import DeclarationChecks
+from .goals import GoalChecks
 from .lints import Lints
 from .rules import RuleChecks
-from .state import OPTION_KEYWORDS, OPTION_PARTS, PredicateSymbol, Symbols
+from .state import GOAL_KEYWORDS, OPTION_KEYWORDS, OPTION_PARTS, PredicateSymbol, Symbols
 
 __all__ = [
+    "GOAL_KEYWORDS",
     "OPTION_KEYWORDS",
     "OPTION_PARTS",
     "CheckResult",
@@ -51,7 +53,7 @@ class CheckResult:
         return not self.errors
 
 
-class Checker(DeclarationChecks, RuleChecks, Lints):
+class Checker(DeclarationChecks, RuleChecks, GoalChecks, Lints):
     """Every check, in the order that fills the symbol table before it is read."""
 
     def run(self, lints: bool = True) -> list[Diagnostic]:
@@ -69,10 +71,12 @@ class Checker(DeclarationChecks, RuleChecks, Lints):
             if lints:
                 self.check_singletons(rule, unsafe)
         self.check_inferred_types()
+        self.check_goals()
         self.check_stratification()
         if lints:
             self.check_duplicate_rules()
             self.check_unused()
+            self.check_goal_reach()
         return self.diagnostics
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from nudge_dsl import ast, bindings
 from nudge_dsl.environments import (
     EnvironmentInfo,
@@ -11,7 +13,7 @@ from nudge_dsl.environments import (
 from nudge_dsl.source import Span
 from nudge_dsl.suggest import did_you_mean, variable_lookalike
 
-from .state import OPTION_KEYWORDS, OPTION_PARTS, CheckerState, PredicateInfo
+from .state import GOAL_KEYWORDS, OPTION_KEYWORDS, OPTION_PARTS, CheckerState, PredicateInfo
 from .wording import counted, known_list, with_article
 
 
@@ -253,6 +255,14 @@ class DeclarationChecks(CheckerState):
             elif problem is not None:
                 message, hint = problem
                 self.report(keyword.value_span, "E116", message, hint)
+            elif keyword.name in GOAL_KEYWORDS and not decl.goal:
+                self.report(
+                    keyword.span,
+                    "E116",
+                    f"`{keyword.name}` shapes the reward for reaching the option's goal, "
+                    f"but `{decl.signature.name}` has none",
+                    "declare a goal after the choices: `over [...] until done(agent)`",
+                )
 
     def check_option_cycles(self) -> None:
         children = {
@@ -384,6 +394,16 @@ def _option_keyword_problem(keyword: ast.Keyword) -> tuple[str, str | None] | No
     elif keyword.name == "checkpoint":
         if not isinstance(value, str) or isinstance(value, ast.Name):
             return "`checkpoint` expects a string path", 'e.g. `checkpoint = "to_target.pt"`'
+    elif keyword.name in ("bonus", "step_cost", "extrinsic"):
+        number = isinstance(value, int | float) and not isinstance(value, bool)
+        if not number or not math.isfinite(value) or value < 0:
+            example = f"e.g. `{keyword.name} = 1.0`"
+            return f"`{keyword.name}` expects a number of at least 0", example
+        if keyword.name == "extrinsic" and value > 1:
+            return (
+                "`extrinsic` is the share of the environment reward, in [0, 1]",
+                "e.g. `extrinsic = 0.5`",
+            )
     elif keyword.name == "frozen":
         parts = value if isinstance(value, tuple) else None
         if isinstance(value, bool):

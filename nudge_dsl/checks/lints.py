@@ -43,7 +43,7 @@ class Lints(CheckerState):
     def check_unused(self) -> None:
         used_in_bodies = {
             literal.atom.predicate for rule in self.program.rules for literal in rule.body
-        }
+        } | {literal.atom.predicate for decl in self.options.values() for literal in decl.goal}
         heads = {rule.head.predicate for rule in self.program.rules}
         used_types = {arg.value for decl in self.declarations() for arg in decl.signature.arg_types}
         for name, decl in self.types.items():
@@ -61,8 +61,8 @@ class Lints(CheckerState):
                 self.report(
                     info.span,
                     "W203",
-                    f"valuation `{info.name}` is never used in a rule",
-                    "remove the declaration, or use it in a rule body",
+                    f"valuation `{info.name}` is never used in a rule or goal",
+                    "remove the declaration, or use it in a rule body or an option's goal",
                 )
             if info.kind in ("action", "option") and info.name not in heads:
                 if info.kind == "option" and self.option_parent(info.name) is not None:

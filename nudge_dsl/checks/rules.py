@@ -103,15 +103,21 @@ class RuleChecks(CheckerState):
 
     def check_types(self, rule: ast.Rule) -> None:
         """A variable or constant whose types disagree makes every grounding of the rule dead."""
+        self.check_atom_types([*(literal.atom for literal in rule.body), rule.head], id(rule))
+
+    def check_atom_types(
+        self, atoms: list[ast.Atom], owner: int, outcome: str = "the rule can never fire"
+    ) -> None:
+        """Types across the atoms of one rule or goal; `owner` joins `dead_rules` on a clash."""
         first_seen: dict[str, tuple[str, ast.Atom, int]] = {}
         conflicting: set[str] = set()
-        for atom in [*(literal.atom for literal in rule.body), rule.head]:
+        for atom in atoms:
             info = self.predicates[atom.predicate]
             typed_args = zip(atom.args, info.types, strict=True)
             for position, (arg, expected) in enumerate(typed_args, start=1):
                 if isinstance(arg, ast.Constant):
-                    if not self.check_constant(arg, expected, atom, position):
-                        self.dead_rules.add(id(rule))
+                    if not self.check_constant(arg, expected, atom, position, outcome):
+                        self.dead_rules.add(owner)
                     continue
                 if arg.is_anonymous or expected is None:
                     continue
@@ -121,19 +127,24 @@ class RuleChecks(CheckerState):
                 seen_type, seen_atom, seen_position = first_seen[arg.name]
                 if seen_type != expected and arg.name not in conflicting:
                     conflicting.add(arg.name)
-                    self.dead_rules.add(id(rule))
+                    self.dead_rules.add(owner)
                     self.report(
                         arg.span,
                         "E103",
                         f"`{arg.name}` is {a_type(expected)} as argument {position} of "
                         f"`{atom.predicate}` but {a_type(seen_type)} as argument "
                         f"{seen_position} of "
-                        f"`{seen_atom.predicate}`, so the rule can never fire",
+                        f"`{seen_atom.predicate}`, so {outcome}",
                         "no constant has both types; use separate variables or fix a declaration",
                     )
 
     def check_constant(
-        self, constant: ast.Constant, expected: str | None, atom: ast.Atom, position: int
+        self,
+        constant: ast.Constant,
+        expected: str | None,
+        atom: ast.Atom,
+        position: int,
+        outcome: str = "the rule can never fire",
     ) -> bool:
         actual = self.constant_types.get(constant.name)
         if actual is None:
@@ -151,7 +162,7 @@ class RuleChecks(CheckerState):
                 constant.span,
                 "E103",
                 f"`{constant.name}` is {a_type(actual)}, but argument {position} of "
-                f"`{atom.predicate}` is {a_type(expected)}, so the rule can never fire",
+                f"`{atom.predicate}` is {a_type(expected)}, so {outcome}",
                 known_list(
                     f"`{expected}` constants", [c.name for c in self.types[expected].constants]
                 ),

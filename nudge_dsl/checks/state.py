@@ -12,7 +12,8 @@ from nudge_dsl.environments import EnvironmentInfo, EnvironmentResolver
 from nudge_dsl.source import SourceFile, Span
 
 OPTION_PARTS = ("actor", "critic", "terminator")
-OPTION_KEYWORDS = ("hidden", "checkpoint", "frozen")
+OPTION_KEYWORDS = ("hidden", "checkpoint", "frozen", "bonus", "step_cost", "extrinsic")
+GOAL_KEYWORDS = ("bonus", "step_cost", "extrinsic")  # the intrinsic reward: need `until`
 
 
 @dataclass(frozen=True)

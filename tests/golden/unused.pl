@@ -1,5 +1,5 @@
 % expect: 10:9: warning[W203]: type `spare` is never used
-% expect: 12:14: warning[W203]: valuation `in_elevator` is never used in a rule
+% expect: 12:14: warning[W203]: valuation `in_elevator` is never used in a rule or goal
 % expect: 13:11: warning[W204]: no rule derives the option head `to_target`, so it is never chosen
 % expect: 15:11: warning[W204]: no rule derives the action head `go_down`, so it is never chosen
 % expect: 17:43: warning[W201]: variable `Y` occurs only once in the rule
