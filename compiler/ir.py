@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from nudge_dsl import ast
@@ -91,6 +91,7 @@ class TypedProgram:
     functions: Mapping[str, Callable]
     environment: EnvironmentInfo | None
     program: ast.Program
+    goals: Mapping[str, Rule] = field(default_factory=dict)  # option → its goal, as a rule
 
     def domain_size(self, type_name: str) -> int:
         return len(self.types[type_name])
@@ -119,6 +120,15 @@ def lower(result: CheckResult) -> TypedProgram:
         _lower_rule(index, rule, predicates, types, constant_index)
         for index, rule in enumerate(result.program.rules)
     )
+    goals = {}
+    for decl in result.program.of_kind(ast.OptionDecl):
+        if decl.goal:
+            head = goal_predicate(decl.signature.name)
+            predicates[head] = Predicate(head, "goal", (), decl.span)
+            as_rule = ast.Rule(ast.Atom(head), decl.goal, None, decl.span)
+            goal = _lower_rule(-1, as_rule, predicates, types, constant_index)
+            goals[decl.signature.name] = goal
+            del predicates[head]  # goals are compiled on their own (`compiler.goals`)
     return TypedProgram(
         result.source,
         MappingProxyType(types),
@@ -127,7 +137,13 @@ def lower(result: CheckResult) -> TypedProgram:
         symbols.functions,
         symbols.environment,
         result.program,
+        MappingProxyType(goals),
     )
+
+
+def goal_predicate(option: str) -> str:
+    """The 0-ary head an option's goal is compiled into; `:` keeps it apart from user names."""
+    return f"goal:{option}"
 
 
 def _lower_rule(
