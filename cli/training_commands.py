@@ -169,7 +169,13 @@ def _progress(done: int, total: int) -> Iterator[Callable[[dict], None]]:
 def pretrain(
     file: RuleFile,
     option: Annotated[str, typer.Option(help="The option to pretrain.")],
-    goal: Annotated[str, typer.Option(help="The sub-task: the env's `goal` keyword.")] = "target",
+    goal: Annotated[
+        str | None,
+        typer.Option(
+            help="The env's `goal` keyword as the sub-task (MeetingRoom); without it, the "
+            "option's `until` goal in the env as the rule file declares it."
+        ),
+    ] = None,
     steps: Annotated[int, typer.Option(min=1, metavar="N", help="Environment steps.")] = 300_000,
     floors: Annotated[
         int | None,

@@ -78,7 +78,7 @@ def test_an_option_over_options_picks_only_when_its_child_stopped() -> None:
     assert first.option[2, 1] == 0  # reach_target's only child is to_target
     betas = torch.zeros(3, 5)
     betas[0, first.option[0, 1]] = 1.0  # env 0: the child stops, its parent never does
-    ended = hierarchy.stop(betas, torch.tensor([False, False, True]))  # env 2: episode over
+    ended = hierarchy.stop(betas, torch.tensor([False, False, True])).ended  # env 2: over
     assert ended.tolist() == [[False, True], [False, False], [True, True]]
     second = hierarchy.act(torch.tensor([0, 0, 0]), logits)
     assert second.decided[:, 0].tolist() == [
@@ -94,9 +94,9 @@ def test_a_parents_stop_ends_its_children() -> None:
     agent = two_level_agent()
     hierarchy = Hierarchy(agent, 2)
     hierarchy.act(torch.tensor([1, 1]), torch.zeros(2, 5, 6))
-    ended = hierarchy.stop(torch.ones(2, 5), torch.tensor([False, False]))
+    ended = hierarchy.stop(torch.ones(2, 5), torch.tensor([False, False])).ended
     assert ended.all()  # leaf stopped and then every parent with β = 1
-    never = hierarchy.stop(torch.zeros(2, 5), torch.tensor([False, False]))
+    never = hierarchy.stop(torch.zeros(2, 5), torch.tensor([False, False])).ended
     assert not never.any()  # a parent cannot stop while its child runs
 
 

@@ -11,7 +11,9 @@ import torch
 from torch import nn
 
 from nudge_dsl import ast
+from nudge_dsl.checks import GOAL_KEYWORDS
 from nudge_dsl.compiler import CompileOptions, TensorProgram, TypedProgram
+from nudge_dsl.compiler.goals import GoalProgram
 from nudge_dsl.errors import UserError
 
 from .networks import OptionMLPs, RunningNorm, mlp
@@ -42,6 +44,12 @@ class OptionSpec:
     frozen: tuple[str, ...]
     children: tuple[int, ...] = ()  # option index of each choice, for an option over options
     level: int = 0  # 0: chosen by the meta policy; level + 1: chosen by an option of `level`
+    has_goal: bool = False  # `until ...`: ends on its goal and learns from its own reward
+    timeout: int = 0  # `within N`: ends after N steps (0: no time-out)
+    reward: tuple[tuple[str, float], ...] = ()  # `bonus`, `step_cost`, `extrinsic` given here
+
+    def reward_setting(self, name: str, default: float) -> float:
+        return dict(self.reward).get(name, default)
 
     @property
     def choices(self) -> tuple[int, ...]:
@@ -119,6 +127,9 @@ def describe(program: TypedProgram, meta: str, observation_size: int) -> AgentSp
                 parts,
                 tuple(names.index(c) for c in over[name]) if inner else (),
                 levels[name],
+                bool(decl.goal),
+                decl.timeout or 0,
+                tuple((k, float(v)) for k, v in keywords.items() if k in GOAL_KEYWORDS),
             )
         )
     hidden = {s.hidden for s in specs}
@@ -217,6 +228,10 @@ class Agent(nn.Module):
             roots = [names.index(choice) for choice in spec.choices]  # meta choice → option
             self.register_buffer("root_options", torch.tensor(roots), False)
             self.masked = not all(all(row) for row in mask)
+            self.goals = GoalProgram(program, names)
+            timeouts = [o.timeout for o in spec.options]
+            self.register_buffer("option_timeout", torch.tensor(timeouts), False)
+            self.register_buffer("option_has_goal", self.goals.has_goal.clone(), False)
             for index, option in enumerate(spec.options):
                 if option.checkpoint and load_checkpoints:
                     self.load_option(index, option.checkpoint)
@@ -261,6 +276,10 @@ class Agent(nn.Module):
         """Terminators only: β (B, K)."""
         k = len(self.spec.options)
         return torch.sigmoid(self.nets(features, slice(2 * k, 3 * k))[:, :, 0])
+
+    def goals_reached(self, obs: torch.Tensor) -> torch.Tensor | None:
+        """(B, K) bool: which options' goals hold on raw observations; None without goals."""
+        return self.goals.reached(obs) if self.goals.any else None
 
     def _masked(self, logits: torch.Tensor) -> torch.Tensor:
         if self.masked:  # options with fewer choices than the widest: padding never chosen

@@ -2,10 +2,12 @@
 
 Level 0 holds the option the meta policy chose; an option over options picks a child
 (the option one level down) whenever its child has stopped; the option at the lowest
-level picks an action every step. After each step, terminations are drawn bottom-up: an
-option may stop only when its child stopped (so a stop ends every option below it), and
-the end of an episode stops them all. Everything is a tensor over environments; the only
-loop is over levels.
+level picks an action every step. After each step, on s_{t+1}, each level's option ends
+- when it has a goal (`until ...`) and the goal holds;
+- when it has a time-out (`within N`) and has run N steps;
+- otherwise by its learned terminator β, drawn only when its child stopped;
+- when the option above it ends (a stop ends every option below), or the episode ends.
+Everything is a tensor over environments; the only loop is over levels.
 """
 
 from __future__ import annotations
@@ -28,6 +30,16 @@ class Step:
     action: torch.Tensor  # (N,): the environment action
 
 
+@dataclass(frozen=True)
+class Ending:
+    """Why each level's option ended after a step, per environment and level (N, D)."""
+
+    ended: torch.Tensor  # bool: it ended, for any reason
+    goal: torch.Tensor  # bool: its goal holds on s_{t+1}
+    timed_out: torch.Tensor  # bool: it ran its `within` steps (and missed its goal)
+    learned: torch.Tensor  # bool: its terminator stopped it (no goal, no time-out)
+
+
 class Hierarchy:
     def __init__(self, agent: Agent, count: int) -> None:
         self.agent, self.depth = agent, agent.spec.depth
@@ -35,6 +47,7 @@ class Hierarchy:
         self.option = torch.zeros(count, self.depth, dtype=torch.long)
         self.local = torch.zeros(count, self.depth, dtype=torch.long)
         self.needs = torch.ones(count, self.depth, dtype=torch.bool)  # level ℓ takes a new option
+        self.elapsed = torch.zeros(count, self.depth, dtype=torch.long)  # steps run, this one too
         self.all_decided = torch.ones(count, dtype=torch.bool)
 
     @property
@@ -62,21 +75,34 @@ class Hierarchy:
             picks.append(pick)
             log_probs.append(choice_log_probs.gather(1, pick.unsqueeze(1)))
         self.option, self.local = torch.stack(options, 1), torch.stack(picks, 1)
+        self.elapsed = torch.where(self.needs, 1, self.elapsed + 1)
         action = self.agent.option_actions[running, pick]
         return Step(
             self.option, torch.stack(decisions, 1), self.local, torch.cat(log_probs, 1), action
         )
 
-    def stop(self, betas: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
-        """Draw terminations bottom-up from β (N, K) on s_{t+1}; (N, D) bool: who stopped."""
-        ended = torch.zeros_like(self.needs)
+    def stop(
+        self, betas: torch.Tensor, done: torch.Tensor, reached: torch.Tensor | None = None
+    ) -> Ending:
+        """End options on s_{t+1}: β (N, K) for learned terminators, `reached` (N, K) the
+        goals that hold; terminations are drawn bottom-up, then forced ends pass down."""
+        agent, shape = self.agent, self.needs.shape
+        goal, timed_out, learned = (torch.zeros(shape, dtype=torch.bool) for _ in range(3))
         below = torch.ones_like(done)
         for level in reversed(range(self.depth)):
-            beta = betas[self.rows, self.option[:, level]]
-            ended[:, level] = (below & (torch.rand(len(done)) < beta)) | done
-            below = ended[:, level]
+            option = self.option[:, level]
+            draw = torch.rand(len(done)) < betas[self.rows, option]  # drawn for every level
+            has_goal = agent.option_has_goal[option]
+            if reached is not None:
+                goal[:, level] = has_goal & reached[self.rows, option]
+            limit = agent.option_timeout[option]
+            timed_out[:, level] = (limit > 0) & (self.elapsed[:, level] >= limit) & ~goal[:, level]
+            learned[:, level] = below & draw & ~has_goal & ~timed_out[:, level]
+            below = goal[:, level] | timed_out[:, level] | learned[:, level] | done
+        ended = goal | timed_out | learned | done[:, None]
+        ended = ended.to(torch.uint8).cummax(dim=1).values.bool()  # an end ends all below it
         self.needs = ended
-        return ended
+        return Ending(ended, goal, timed_out, learned)
 
     def restart(self, rows: torch.Tensor) -> None:
         """Every level of `rows` takes a new option at the next step (e.g. after a reset)."""

@@ -38,6 +38,26 @@ class Role:
 
 
 @dataclass(frozen=True)
+class OptionRole(Role):
+    """The options' hyperparameters, with the intrinsic reward of an option with a goal:
+    `goal_bonus` on reaching it, `step_cost` per step, and `extrinsic`, the share of the
+    environment reward it also receives (each overridable per option in the rule file)."""
+
+    goal_bonus: float = 1.0
+    step_cost: float = 0.0
+    extrinsic: float = 0.0
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not (_finite(self.goal_bonus) and _finite(self.step_cost)):
+            raise ConfigError("goal_bonus and step_cost must be finite")
+        if min(self.goal_bonus, self.step_cost) < 0:
+            raise ConfigError("goal_bonus and step_cost must be at least 0")
+        if not 0 <= self.extrinsic <= 1:
+            raise ConfigError("extrinsic is a share of the environment reward: in [0, 1]")
+
+
+@dataclass(frozen=True)
 class TrainConfig:
     total_steps: int = 300_000
     num_envs: int = 64
@@ -48,9 +68,11 @@ class TrainConfig:
     gae_lambda: float = 0.0
     meta_logic: Role = field(default_factory=lambda: Role(0.001, 0.2, 0.00001, 0.0025, 0.25))
     meta_neural: Role = field(default_factory=lambda: Role(0.002, 0.2, 0.1, 0.05, 0.25))
-    option: Role = field(default_factory=lambda: Role(0.002, 0.1, 0.1, 0.05, 0.10))
+    # options learn from scratch: a slower decay and less entropy than Table 4.1's pretrained
+    option: OptionRole = field(default_factory=lambda: OptionRole(0.003, 0.1, 0.03, 0.05, 1.0))
     termination_entropy: float = 0.1
-    termination_regularizer: float = -0.2
+    termination_regularizer: float = -0.2  # ξ, added to the terminators' advantage
+    deliberation_cost: float = 0.0  # η (Harb et al. 2018): paid in the options' values per stop
     normalize_rewards: bool = True
     normalize_advantages: bool = True
     max_grad_norm: float = 0.5
@@ -77,6 +99,8 @@ class TrainConfig:
             problems.append("max_grad_norm must be finite and above 0")
         if not (_finite(self.termination_entropy) and _finite(self.termination_regularizer)):
             problems.append("termination_entropy and termination_regularizer must be finite")
+        if not (_finite(self.deliberation_cost) and self.deliberation_cost >= 0):
+            problems.append("deliberation_cost must be finite and at least 0")
         if not 0 <= self.seed <= MAX_SEED:
             problems.append(f"seed must lie in [0, 2**63 - 1] (got {self.seed})")
         if not 1 <= self.threads <= MAX_THREADS:

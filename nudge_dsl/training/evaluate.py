@@ -36,6 +36,9 @@ class OptionUsage:
     share: float  # of all steps (the options of one level add up to 1)
     mean_length: float  # steps per execution
     termination_rate: float  # executions ended per step run
+    goal_rate: float = math.nan  # of its executions: the share that reached its goal
+    timeout_rate: float = math.nan  # ... that ran out of time
+    learned_rate: float = math.nan  # ... that its learned terminator ended
 
 
 @dataclass(frozen=True)
@@ -108,6 +111,7 @@ def _evaluate(agent, env, episodes, seed, greedy, chooser, watch) -> Evaluation:
     choice = torch.zeros(n, dtype=torch.long)  # the meta choice in force
     flat_needs = torch.ones(n, dtype=torch.bool)
     option_steps, option_runs = np.zeros(max(k, 1)), np.zeros(max(k, 1))
+    endings = np.zeros((3, max(k, 1)))  # goal reached, timed out, learned termination
     entropies: list[torch.Tensor] = []
     while not finished.all():
         live = ~finished
@@ -141,8 +145,12 @@ def _evaluate(agent, env, episodes, seed, greedy, chooser, watch) -> Evaluation:
         finished |= done
         if k:
             _, _, beta = agent.option_outputs(agent.features(obs))
-            ended = hierarchy.stop(beta, torch.as_tensor(done)).numpy()
-            np.add.at(option_runs, running[live[:, None] & ended], 1)  # executions ended
+            ending = hierarchy.stop(beta, torch.as_tensor(done), agent.goals_reached(obs))
+            ended = ending.ended.numpy()
+            counted = live[:, None]
+            np.add.at(option_runs, running[counted & ended], 1)  # executions ended
+            for row, why in enumerate((ending.goal, ending.timed_out, ending.learned)):
+                np.add.at(endings[row], running[counted & why.numpy()], 1)
     steps = lengths.sum()
     usage = tuple(
         OptionUsage(
@@ -150,6 +158,7 @@ def _evaluate(agent, env, episodes, seed, greedy, chooser, watch) -> Evaluation:
             float(option_steps[i] / steps) if steps else 0.0,
             float(option_steps[i] / option_runs[i]) if option_runs[i] else math.nan,
             float(option_runs[i] / option_steps[i]) if option_steps[i] else math.nan,
+            *(endings[:, i] / option_runs[i] if option_runs[i] else np.full(3, math.nan)).tolist(),
         )
         for i, option in enumerate(agent.spec.options)
     )

@@ -51,6 +51,8 @@ class Rollout:
     next_option_value: torch.Tensor  # (T, N, D) V_ω(s_{t+1})
     next_beta: torch.Tensor  # (T, N, D) β_ω(s_{t+1})
     option_ended: torch.Tensor  # (T, N, D) bool: the option stopped after t
+    goal_reached: torch.Tensor  # (T, N, D) bool: its goal holds on s_{t+1}
+    timed_out: torch.Tensor  # (T, N, D) bool: it ran its `within` steps after t
     reward: torch.Tensor  # (T, N), normalised when configured
     terminated: torch.Tensor
     truncated: torch.Tensor
@@ -67,6 +69,9 @@ class Statistics:
     option_steps: np.ndarray | None = None
     option_arcs: np.ndarray | None = None
     option_arc_steps: np.ndarray | None = None
+    option_goals: np.ndarray | None = None  # executions that reached their goal
+    option_timeouts: np.ndarray | None = None
+    option_learned: np.ndarray | None = None  # executions its terminator ended
     option_beta: np.ndarray | None = None
     meta_entropy: list[float] = field(default_factory=list)
 
@@ -96,6 +101,14 @@ class OptionPPO:
         self.episode_return = np.zeros(n)
         self.episode_length = np.zeros(n, dtype=np.int64)
         self.arc_length = np.zeros((n, max(agent.spec.depth, 1)), dtype=np.int64)
+        role = config.option  # per option: bonus, cost per step, extrinsic share (3, K)
+        self.goal_rewards = torch.tensor(
+            [
+                [o.reward_setting("bonus", role.goal_bonus) for o in agent.spec.options],
+                [o.reward_setting("step_cost", role.step_cost) for o in agent.spec.options],
+                [o.reward_setting("extrinsic", role.extrinsic) for o in agent.spec.options],
+            ]
+        ).reshape(3, len(agent.spec.options))
         self.stats = self._fresh_statistics()
 
     # --- set-up -------------------------------------------------------------------------
@@ -130,6 +143,9 @@ class OptionPPO:
             option_steps=np.zeros(k),
             option_arcs=np.zeros(k),
             option_arc_steps=np.zeros(k),
+            option_goals=np.zeros(k),
+            option_timeouts=np.zeros(k),
+            option_learned=np.zeros(k),
             option_beta=np.zeros(k),
         )
 
@@ -181,13 +197,19 @@ class OptionPPO:
                 outputs = agent.option_outputs(agent.features(next_obs))
                 _, next_values, next_betas = outputs
                 beta = next_betas.gather(1, running)
-                ended = hierarchy.stop(next_betas, done)
+                ending = hierarchy.stop(next_betas, done, agent.goals_reached(next_obs))
+                ended = ending.ended
                 record["next_option_value"].append(next_values.gather(1, running))
                 record["next_beta"].append(beta)
+                record["goal_reached"].append(ending.goal)
+                record["timed_out"].append(ending.timed_out)
+                self._count_endings(valid, running, ending)
             else:  # flat: every step is a decision
                 ended, beta = torch.ones(n, 1, dtype=torch.bool), torch.ones(n, 1)
                 record["next_option_value"].append(torch.zeros(n, 1))
                 record["next_beta"].append(beta)
+                record["goal_reached"].append(torch.zeros(n, 1, dtype=torch.bool))
+                record["timed_out"].append(torch.zeros(n, 1, dtype=torch.bool))
             self._count(valid, running, ended, reward, done, terminated, beta)
             self.discounted = self.discounted * config.gamma * (~done) + reward
             returns.append(self.discounted[valid])
@@ -224,6 +246,16 @@ class OptionPPO:
         rollout["reward"] = rollout["reward"].float()
         with torch.inference_mode(False):  # normal tensors again: the update differentiates
             return Rollout(**{name: value.clone() for name, value in rollout.items()})
+
+    def _count_endings(self, valid, running, ending) -> None:
+        v = valid.numpy()[:, None]
+        running = running.numpy()
+        for counts, why in (
+            (self.stats.option_goals, ending.goal),
+            (self.stats.option_timeouts, ending.timed_out),
+            (self.stats.option_learned, ending.learned),
+        ):
+            np.add.at(counts, running[why.numpy() & v], 1)
 
     def _count(self, valid, running, ended, reward, done, terminated, beta) -> None:
         v = valid.numpy()
@@ -305,37 +337,50 @@ class OptionPPO:
 
     def _option_batches(self, rollout: Rollout, features: torch.Tensor) -> list[dict]:
         """Every level's picks (for the actors and critics) and stopping points (for the
-        terminators), as one acting batch and one ending batch over all options."""
+        terminators), as one acting batch and one ending batch over all options.
+
+        Level by level from the top: an option with a goal learns from its own reward
+        (`_intrinsic`), and its goal ends its task (worth 0 after it); an option without
+        one learns from the reward of the level above, and its end is worth that level's
+        value W(s') less the deliberation cost η. A time-out ends a learned-terminator
+        option for sure; for an option with a goal it is a truncation (bootstrapped)."""
         config, agent = self.config, self.agent
         over = rollout.terminated | rollout.truncated
         valid = rollout.valid
         next_features = agent.features(rollout.next_obs)
         depth = rollout.option.shape[2]
         above = rollout.meta_value[1:]  # W: what the level above is worth on s_{t+1}
+        stream = rollout.reward  # what the level above learns from
+        eta = config.deliberation_cost
         acting, ending = [], []
         for level in range(depth):
+            option = rollout.option[..., level]
             value = rollout.option_value[..., level]
             next_value = rollout.next_option_value[..., level]
-            beta = rollout.next_beta[..., level]
             ended = rollout.option_ended[..., level]
+            reached, timed_out = rollout.goal_reached[..., level], rollout.timed_out[..., level]
+            own_goal = agent.option_has_goal[option]
+            reward = torch.where(own_goal, self._intrinsic(option, reached, rollout.reward), stream)
+            learned_stop = torch.where(timed_out, 1.0, rollout.next_beta[..., level])
+            stop = torch.where(own_goal, reached.float(), learned_stop)  # P(ends on s')
+            after = torch.where(own_goal, 0.0, above - eta)  # what its end is worth
+            arrival = (1 - stop) * next_value + stop * after  # U(s'), on arrival in s'
             if level == depth - 1:  # over actions: a pick every step (GAEO)
                 advantage = advantages.option_advantages(
-                    rollout.reward, value, next_value, above, beta, ~(ended | over),
+                    reward, value, next_value, after, stop, ~(ended | over),
                     rollout.terminated, valid, config.gamma, config.gae_lambda,
                 )  # fmt: skip
                 target = advantage + value
-                picks, stops = valid, valid & ~over
+                picks, child_ended = valid, torch.ones_like(ended)
             else:  # over options: a pick per child execution (SMDP)
                 child_ended = rollout.option_ended[..., level + 1]
-                arrival = (1 - beta) * next_value + beta * above
                 target = advantages.inner_option_targets(
-                    rollout.reward, arrival, next_value, child_ended, ended,
+                    reward, arrival, next_value, child_ended, ended,
                     rollout.terminated, rollout.truncated, valid, config.gamma, config.gae_lambda,
                 )  # fmt: skip
                 advantage = target - value
                 picks = valid & rollout.decided[..., level]
-                stops = valid & ~over & child_ended
-            option = rollout.option[..., level]
+            stops = valid & ~over & child_ended & ~own_goal & ~timed_out  # β decided these
             acting.append(
                 {
                     "features": features[picks],
@@ -350,12 +395,20 @@ class OptionPPO:
                 {
                     "features": next_features[stops],
                     "option": option[stops],
-                    "beta": beta[stops],
-                    "advantage": (next_value - above)[stops],
+                    "beta": rollout.next_beta[..., level][stops],
+                    "advantage": (next_value - (above - eta))[stops],
                 }
             )
-            above = (1 - beta) * next_value + beta * above
+            above, stream = arrival, reward
         return [_concatenated(acting), _concatenated(ending)]
+
+    def _intrinsic(
+        self, option: torch.Tensor, reached: torch.Tensor, reward: torch.Tensor
+    ) -> torch.Tensor:
+        """An option's own reward (MAXQ's pseudo-reward): its bonus on reaching its goal,
+        less its cost per step, plus its share of the environment reward."""
+        bonus, cost, share = self.goal_rewards[:, option]
+        return torch.where(reached, bonus, 0.0) - cost + share * reward
 
     def _losses(self, meta, acting=None, ending=None) -> dict[str, torch.Tensor]:
         config, agent = self.config, self.agent
@@ -431,6 +484,12 @@ class OptionPPO:
             row[f"length_{name}"] = float(stats.option_arc_steps[k] / arcs) if arcs else math.nan
             steps = stats.option_steps[k]
             row[f"beta_{name}"] = float(stats.option_beta[k] / steps) if steps else math.nan
+            for label, counts in (
+                ("goal", stats.option_goals),
+                ("timeout", stats.option_timeouts),
+                ("learned_end", stats.option_learned),
+            ):
+                row[f"{label}_{name}"] = float(counts[k] / arcs) if arcs else math.nan
         self.stats = self._fresh_statistics()
         return row
 
