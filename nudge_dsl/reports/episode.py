@@ -26,6 +26,7 @@ class Frame:
     action: str
     reward: float
     explanations: tuple[AtomExplanation, ...] = ()
+    endings: tuple[str, ...] = ()  # the options that ended after this step, and why
 
 
 @torch.no_grad()
@@ -62,15 +63,36 @@ def episode(session: Session, seed: int, explain_decisions: bool = False) -> Ite
             action, running = int(agent.choice_actions[choice]), names[choice]
         obs, reward, terminated, truncated, _ = env.step(action)
         done = bool(terminated or truncated)
+        endings = ()
+        if hierarchy is not None:
+            seen = torch.as_tensor(obs).unsqueeze(0)
+            _, _, beta = agent.option_outputs(agent.features(seen))
+            running_now, elapsed = hierarchy.option[0].tolist(), hierarchy.elapsed[0].tolist()
+            ending = hierarchy.stop(beta, torch.tensor([done]), agent.goals_reached(seen))
+            endings = tuple(
+                f"{options[o]} ended after {n} step{'s' if n != 1 else ''}: {why}"
+                for level, (o, n) in enumerate(zip(running_now, elapsed, strict=True))
+                if (why := _why(ending, level, float(beta[0, o])))
+            )
         yield Frame(
             step, picture, decided, running, probabilities, actions[action], float(reward),
-            explanations,
+            explanations, endings,
         )  # fmt: skip
         step += 1
-        if hierarchy is not None:
-            _, _, beta = agent.option_outputs(agent.features(torch.as_tensor(obs).unsqueeze(0)))
-            hierarchy.stop(beta, torch.tensor([done]))
     env.close()
+
+
+def _why(ending, level: int, beta: float) -> str:
+    """Why the option at `level` ended after this step, or "" when it runs on."""
+    if ending.goal[0, level]:
+        return "its goal holds"
+    if ending.timed_out[0, level]:
+        return "it timed out"
+    if ending.learned[0, level]:
+        return f"its terminator stopped it (β = {beta:.2f})"
+    if ending.ended[0, level]:
+        return "the episode or the option above it ended"
+    return ""
 
 
 def _explain(policy: LogicPolicy, inputs: torch.Tensor) -> tuple[AtomExplanation, ...]:
@@ -89,4 +111,5 @@ def frame_text(frame: Frame, kind: str = "option") -> str:
             lines += ["  " + line for line in explanation.lines()]
     doing = f"{kind} {frame.choice} → action {frame.action}"
     lines.append(f"step {frame.step}: {doing}  reward {frame.reward:+.2f}")
+    lines += [f"  {ending}" for ending in frame.endings]
     return "\n".join(lines)

@@ -192,8 +192,9 @@ def plot_grid(
 def plot_option_series(
     run: RunMetrics, levels: list[list[str]], prefix: str, title: str, path: Path
 ) -> Path:
-    """Activity shares (stacked, one panel per level: each adds up to 1) or execution
-    lengths (lines) of each option over training."""
+    """Activity shares (stacked, one panel per level: each adds up to 1), execution
+    lengths (lines, log scale) or how often executions reached their goals (lines, `goal_`)
+    of each option over training."""
     plt = pyplot()
     steps = run.columns["steps"]
     groups = levels if prefix == "share_" else [[name for names in levels for name in names]]
@@ -206,7 +207,10 @@ def plot_option_series(
         else:
             for name, values in zip(names, series, strict=True):
                 axis.plot(steps, values, label=name)
-            axis.set_yscale("log")
+            if prefix == "goal_":
+                axis.set_ylim(0, 1.02)
+            else:
+                axis.set_yscale("log")
         axis.set_xlabel("environment steps")
         axis.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
         axis.grid(alpha=0.3)
@@ -215,6 +219,10 @@ def plot_option_series(
     figure.savefig(path, dpi=110)
     plt.close(figure)
     return path
+
+
+def _has_goal(agent, option: str) -> bool:
+    return any(o.name == option and o.has_goal for o in agent.spec.options)
 
 
 def plot_runs(directories: list[Path], out: Path, checkpoint: str = "best", seed: int = 0):
@@ -243,6 +251,13 @@ def plot_runs(directories: list[Path], out: Path, checkpoint: str = "best", seed
             lengths = out / f"{name}-lengths.png"
             title = "mean execution length (steps)"
             written.append(plot_option_series(metrics, levels, "length_", title, lengths))
+            with_goals = [[o for o in names if f"goal_{o}" in metrics.columns] for names in levels]
+            goal_levels = [[o for o in names if _has_goal(agent, o)] for names in with_goals]
+            if any(goal_levels):
+                reached = out / f"{name}-goals.png"
+                title = "executions that reached their goal"
+                levels_with = [names for names in goal_levels if names]
+                written.append(plot_option_series(metrics, levels_with, "goal_", title, reached))
         make_probe = session.program.environment.probe
         if make_probe is None:
             env = session.program.environment.name

@@ -1,7 +1,9 @@
 """The rule graph of a program: valuation sources → valuation predicates → rules → heads.
 
 One graph model, three renderings: Graphviz DOT, Mermaid (for Markdown) and a rich tree
-for the terminal. With learned weights, each rule → head edge carries its weight.
+for the terminal. With learned weights, each rule → head edge carries its weight. An
+option's goal is a node of its own: its literals point into it, and it points to the
+option it ends (`until`).
 """
 
 from __future__ import annotations
@@ -20,8 +22,9 @@ from rich.tree import Tree
 from nudge_dsl import ast
 from nudge_dsl.compiler import TypedProgram
 from nudge_dsl.errors import UserError
+from nudge_dsl.formatter import format_literal
 
-KINDS = ("source", "valuation", "derived", "rule", "option", "action", "env_action")
+KINDS = ("source", "valuation", "derived", "rule", "goal", "option", "action", "env_action")
 
 
 @dataclass(frozen=True)
@@ -86,6 +89,12 @@ def rule_graph(program: TypedProgram, weights: Sequence[float] | None = None) ->
     for name, decl in options.items():  # the hierarchy: an option over options
         for child in (c.value for c in decl.choices if c.value in options):
             edges.append(Edge(f"p_{name}", f"p_{child}", "chooses"))
+        if decl.goal or decl.timeout is not None:
+            nodes[f"g_{name}"] = Node(f"g_{name}", _goal_label(decl), "goal")
+            for literal in decl.goal:
+                source = f"p_{literal.atom.predicate}"
+                edges.append(Edge(source, f"g_{name}", negated=literal.negated))
+            edges.append(Edge(f"g_{name}", f"p_{name}", "until"))
     texts = []
     for rule in program.rules:
         rule_id = f"r{rule.index + 1}"
@@ -101,6 +110,15 @@ def rule_graph(program: TypedProgram, weights: Sequence[float] | None = None) ->
     return RuleGraph(name, tuple(ordered), tuple(edges), tuple(texts))
 
 
+def _goal_label(decl: ast.OptionDecl) -> str:
+    parts = []
+    if decl.goal:
+        parts.append("until " + ", ".join(format_literal(lit) for lit in decl.goal))
+    if decl.timeout is not None:
+        parts.append(f"within {decl.timeout}")
+    return " ".join(parts)
+
+
 # --- DOT ----------------------------------------------------------------------------------
 
 _DOT_STYLE = {
@@ -108,6 +126,7 @@ _DOT_STYLE = {
     "valuation": 'shape=ellipse, style=filled, fillcolor="#dbe9f6"',
     "derived": 'shape=ellipse, style=filled, fillcolor="#fff2cc"',
     "rule": 'shape=box, style="rounded,filled", fillcolor="#ffffff", fontsize=10',
+    "goal": 'shape=hexagon, style=filled, fillcolor="#f8cecc", fontsize=10',
     "option": 'shape=doubleoctagon, style=filled, fillcolor="#d5e8d4"',
     "action": 'shape=box, style=filled, fillcolor="#d5e8d4"',
     "env_action": 'shape=cds, style=filled, fillcolor="#e1d5e7"',
@@ -147,6 +166,7 @@ _MERMAID_SHAPE = {
     "valuation": ("([", "])"),
     "derived": ("(", ")"),
     "rule": ("{{", "}}"),
+    "goal": ("[/", "\\]"),
     "option": ("[[", "]]"),
     "action": ("[", "]"),
     "env_action": (">", "]"),
@@ -191,7 +211,12 @@ def to_tree(graph: RuleGraph) -> Tree:
         branch = tree.add(f"[bold]{head.label}[/] ({head.kind})")
         if head.id in chooses:
             branch.add(f"chooses among {', '.join(chooses[head.id])}")
-        for edge in (e for e in into.get(head.id, []) if e.label != "chooses"):
+        for edge in (e for e in into.get(head.id, []) if e.label == "until"):
+            goal = branch.add(graph.node(edge.source).label)
+            for body in into.get(edge.source, []):
+                literal = graph.node(body.source)
+                goal.add(f"{'not ' if body.negated else ''}{literal.label} ({literal.kind})")
+        for edge in (e for e in into.get(head.id, []) if e.label not in ("chooses", "until")):
             weight = f"{edge.label} :: " if edge.label else ""
             rule = branch.add(f"{graph.node(edge.source).label}  {weight}{texts[edge.source]}")
             for body in into.get(edge.source, []):
