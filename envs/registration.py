@@ -15,3 +15,6 @@ if "nudge/MeetingRoom-v0" not in gymnasium.registry:
 
 if "nudge/FourRooms-v0" not in gymnasium.registry:
     gymnasium.register("nudge/FourRooms-v0", entry_point="nudge_dsl.envs.fourrooms.env:FourRooms")
+
+if "nudge/KeyDoor-v0" not in gymnasium.registry:
+    gymnasium.register("nudge/KeyDoor-v0", entry_point="nudge_dsl.envs.keydoor.env:KeyDoor")

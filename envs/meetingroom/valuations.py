@@ -49,6 +49,11 @@ def in_target_building(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
     return _truth(_target(obs, _BUILDING) == 0)
 
 
+def at_target(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    delta = obs[:, LAYOUT.target_delta]
+    return _truth((delta == 0).all(dim=1))
+
+
 def in_elevator(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
     return _truth((_elevator(obs, 0) == 0) & (_elevator(obs, 1) == 0))
 

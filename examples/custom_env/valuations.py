@@ -15,3 +15,7 @@ def goal_left(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
 
 def goal_right(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
     return (obs[:, 0] > 0).float()
+
+
+def at_goal(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    return (obs[:, 0] == 0).float()
