@@ -1,10 +1,13 @@
-"""Learning curves of the thesis's agents at equal budgets on MeetingRoom 1×4.
+"""Learning curves of the agents at equal budgets, on MeetingRoom 1×4, FourRooms or KeyDoor.
 
     python benchmarks/learning_curves.py [--steps 300000] [--seeds 0 1 2] [--out DIR]
     python benchmarks/learning_curves.py --agents "ω-NUDGE" "NUDGE flat"   # names start so
+    python benchmarks/learning_curves.py --task keydoor --steps 500000 --seeds 0 1 2
 
-Trains ω-NUDGE (options from scratch), ω-NUDGE over the pretrained options, NUDGE flat,
-neural flat PPO and the neural hierarchy, each for `--steps`; prints training success
+Trains, on MeetingRoom, ω-NUDGE (options with goals, from scratch), ω-NUDGE over the
+pretrained options, NUDGE flat, neural flat PPO and the neural hierarchy; on FourRooms
+and KeyDoor, ω-NUDGE, NUDGE flat, neural flat PPO and the neural hierarchy over the same
+options. Each runs for `--steps`; prints training success
 (mean over windows of updates) at tenths of the budget, the mean option execution
 lengths, and a final evaluation on 200 fresh episodes; with several seeds, the mean
 evaluation success with its 95% interval. `--out DIR` keeps the run directories, for
@@ -24,13 +27,27 @@ from nudge_dsl.training import session as sessions
 from nudge_dsl.training.config import load
 
 ROOT = Path(__file__).resolve().parent.parent
-AGENTS = (
-    ("ω-NUDGE", "rules/meetingroom.pl", "logic"),
-    ("ω-NUDGE, pretrained options", "rules/meetingroom_pretrained.pl", "logic"),
-    ("NUDGE flat", "rules/meetingroom_flat.pl", "logic"),
-    ("neural flat", "rules/meetingroom_flat.pl", "neural"),
-    ("neural hierarchy", "rules/meetingroom.pl", "neural"),
-)
+TASKS = {
+    "meetingroom": (
+        ("ω-NUDGE", "rules/meetingroom.pl", "logic"),
+        ("ω-NUDGE, pretrained options", "rules/meetingroom_pretrained.pl", "logic"),
+        ("NUDGE flat", "rules/meetingroom_flat.pl", "logic"),
+        ("neural flat", "rules/meetingroom_flat.pl", "neural"),
+        ("neural hierarchy", "rules/meetingroom.pl", "neural"),
+    ),
+    "fourrooms": (
+        ("ω-NUDGE", "rules/fourrooms.pl", "logic"),
+        ("NUDGE flat", "rules/fourrooms_flat.pl", "logic"),
+        ("neural flat", "rules/fourrooms_flat.pl", "neural"),
+        ("neural hierarchy", "rules/fourrooms.pl", "neural"),
+    ),
+    "keydoor": (
+        ("ω-NUDGE", "rules/keydoor.pl", "logic"),
+        ("NUDGE flat", "rules/keydoor_flat.pl", "logic"),
+        ("neural flat", "rules/keydoor_flat.pl", "neural"),
+        ("neural hierarchy", "rules/keydoor.pl", "neural"),
+    ),
+}
 
 
 def windowed(rows: list[dict], key: str, parts: int = 10) -> list[float]:
@@ -44,6 +61,7 @@ def windowed(rows: list[dict], key: str, parts: int = 10) -> list[float]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--task", choices=sorted(TASKS), default="meetingroom")
     parser.add_argument("--steps", type=int, default=300_000)
     parser.add_argument("--seeds", type=int, nargs="+", default=[0])
     parser.add_argument("--out", type=Path, default=None, help="keep the run directories here")
@@ -51,10 +69,11 @@ def main() -> None:
         "--agents", nargs="+", default=None, help="only the agents whose names start so"
     )
     args = parser.parse_args()
-    agents = [a for a in AGENTS if args.agents is None or a[0].startswith(tuple(args.agents))]
+    every = TASKS[args.task]
+    agents = [a for a in every if args.agents is None or a[0].startswith(tuple(args.agents))]
     if not agents:
-        parser.error(f"no agent name starts with {args.agents}; names: {[a[0] for a in AGENTS]}")
-    print(f"MeetingRoom 1x4, {args.steps:,} steps per agent, seeds {args.seeds}")
+        parser.error(f"no agent name starts with {args.agents}; names: {[a[0] for a in every]}")
+    print(f"{args.task}, {args.steps:,} steps per agent, seeds {args.seeds}")
     print("training success per tenth of the budget, then 200 evaluation episodes")
     with tempfile.TemporaryDirectory() as folder:
         out = args.out or Path(folder)
@@ -77,11 +96,8 @@ def train_one(name: str, rule_file: str, meta: str, steps: int, seed: int, out: 
     curve = " ".join(
         f"{v:4.0%}" if not math.isnan(v) else "  - " for v in windowed(rows, "success")
     )
-    lengths = {
-        k[7:]: sum(r[k] for r in rows[-20:] if not math.isnan(r[k])) / 20
-        for k in rows[-1]
-        if k.startswith("length_")
-    }
+    lengths = {k[7:]: _mean(r[k] for r in rows[-20:]) for k in rows[-1] if k.startswith("length_")}
+    goals = {k[5:]: _mean(r[k] for r in rows[-20:]) for k in rows[-1] if k.startswith("goal_")}
     evaluation = sessions.evaluate_run(run, 200)
     print(
         f"\n{name} ({rule_file}, --meta {meta}, seed {seed}): {seconds:.0f} s, "
@@ -93,8 +109,19 @@ def train_one(name: str, rule_file: str, meta: str, steps: int, seed: int, out: 
             "  mean option length (last 20 updates): "
             + ", ".join(f"{k} {v:.1f}" for k, v in lengths.items())
         )
+    if goals:
+        print(
+            "  executions reaching their goal (last 20 updates): "
+            + ", ".join(f"{k} {v:.0%}" for k, v in goals.items())
+        )
     print(f"  evaluation: {evaluation}")
     return evaluation.success_rate
+
+
+def _mean(values) -> float:
+    """The mean of the defined values (an option that never ran in an update is NaN)."""
+    defined = [v for v in values if not math.isnan(v)]
+    return sum(defined) / len(defined) if defined else math.nan
 
 
 if __name__ == "__main__":

@@ -159,7 +159,7 @@ def test_compile_refuses_a_program_over_budget() -> None:
     result = run("compile", ROOT / "rules" / "meetingroom.pl", "--max-memory", "1KiB")
     assert result.exit_code == 1
     assert "over the budget of 1.0 KiB" in result.output
-    assert "meetingroom.pl:23:1: to_target(X) :- on_target_floor(X)." in result.output
+    assert "meetingroom.pl:33:1: to_target(X) :- on_target_floor(X)." in result.output
     assert run("compile", ROOT / "rules" / "meetingroom.pl", "--max-memory", "lots").exit_code == 2
 
 

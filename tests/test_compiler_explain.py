@@ -44,7 +44,12 @@ def test_head_values_are_the_soft_or_of_their_derivations(name: str) -> None:
         values = program(rows)
     derived = list(
         range(
-            2 + sum(len(program.atoms.atoms_of(p)) for p in program.program.functions),
+            2
+            + sum(
+                program.atoms.count(p)
+                for p in program.program.functions
+                if p in program.atoms.offsets
+            ),
             program.atoms.size,
         )
     )

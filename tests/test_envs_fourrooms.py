@@ -54,23 +54,41 @@ def test_room_valuations_on_crafted_observations() -> None:
     assert v.opposite(batch, torch.tensor([0, 1]), torch.tensor([2, 2])).tolist() == [[1, 0]] * 2
 
 
+def test_hallway_valuations_on_crafted_observations() -> None:
+    hallways = torch.arange(4)
+    batch = torch.cat([observation((6, 3), (2, 9)), observation((2, 2), (2, 2))])
+    assert v.in_hallway(batch, AGENT, hallways).tolist() == [[1, 0, 0, 0], [0, 0, 0, 0]]
+    doors = (
+        torch.tensor([0, 0, 1, 3, 0]),
+        torch.tensor([0, 1, 1, 0, 2]),
+        torch.tensor([1, 0, 2, 3, 3]),
+    )
+    assert v.door(batch, *doors).tolist() == [[1, 1, 1, 1, 0]] * 2  # hw joins sw and nw
+    assert v.at_goal(batch, AGENT).tolist() == [0, 1]
+
+
+HALLWAY_OPTIONS = ("to_goal", "to_hn", "to_he", "to_hs", "to_hw")
+
+
 @pytest.mark.parametrize(
-    "agent, goal, option",
+    "agent, goal, options",
     [
-        ((2, 2), (4, 4), "to_goal"),
-        ((2, 2), (9, 2), "clockwise_door"),  # nw → ne
-        ((2, 2), (2, 9), "counterclockwise_door"),  # nw → sw
-        ((9, 9), (9, 2), "counterclockwise_door"),  # se → ne
+        ((2, 2), (4, 4), {"to_goal"}),
+        ((2, 2), (9, 2), {"to_hn"}),  # nw → ne
+        ((2, 2), (2, 9), {"to_hw"}),  # nw → sw
+        ((9, 9), (9, 2), {"to_he"}),  # se → ne
+        ((2, 2), (9, 9), {"to_hn", "to_hw"}),  # nw → se: either way round
+        ((6, 3), (9, 9), {"to_he"}),  # in hallway hn, goal in se: on through ne
+        ((6, 3), (9, 2), {"to_goal"}),  # in hallway hn, goal in ne
     ],
 )
-def test_the_rule_file_picks_the_doorway_option(agent, goal, option) -> None:
+def test_the_rule_file_picks_the_hallway_option(agent, goal, options) -> None:
     program = compile_file(str(ROOT / "rules" / "fourrooms.pl"), default_weight=1.0)
     values = program(observation(agent, goal))
-    heads = {
-        name: program.values_of(values, name).item()
-        for name in ("to_goal", "clockwise_door", "counterclockwise_door")
-    }
-    assert max(heads, key=heads.get) == option and heads[option] > 0.9, heads
+    heads = {name: program.values_of(values, name).item() for name in HALLWAY_OPTIONS}
+    best = max(heads.values())
+    assert {name for name, value in heads.items() if value == best} == options, heads
+    assert best > 0.45, heads
     assert list(ROOMS) == list(program.program.types["room"])
 
 

@@ -47,6 +47,7 @@ def test_nudge_play_explain(trained_run: Path) -> None:
     assert "meta decision: to_target" in result.output
     assert "to_elevator(agent) " in result.output and " ← " in result.output
     assert "step 0: option " in result.output and "episode over after" in result.output
+    assert " ended after " in result.output
 
 
 def test_nudge_distill_reports_agreement(trained_run: Path) -> None:

@@ -22,7 +22,7 @@ def test_evaluation_text_is_a_fixed_table() -> None:
         0.0312,
         0.4,
         (
-            OptionUsage("to_target", 0.5, 4.5, 0.222),
+            OptionUsage("to_target", 0.5, 4.5, 0.222, 0.9, 0.075, 0.0),
             OptionUsage("switch_floor", 0.0, float("nan"), float("nan")),
         ),
     )
@@ -32,9 +32,9 @@ def test_evaluation_text_is_a_fixed_table() -> None:
         "  return        0.812 ± 0.031 (95% interval of the mean)\n"
         "  length        21.2 steps\n"
         "  meta entropy  0.400 nats per decision\n"
-        "  option         share  length  ends/step\n"
-        "  to_target      50.0%    4.50      0.222\n"
-        "  switch_floor    0.0%     n/a        n/a"
+        "  option         share  length  ends/step    goal  timeout  learned\n"
+        "  to_target      50.0%    4.50      0.222   90.0%     7.5%     0.0%\n"
+        "  switch_floor    0.0%     n/a        n/a     n/a      n/a      n/a"
     )
 
 
@@ -50,6 +50,9 @@ def test_nudge_eval_reports_options_in_json(trained_run: Path) -> None:
     for option in data["options"]:
         if option["share"]:
             assert option["mean_length"] >= 1.0 and 0 < option["termination_rate"] <= 1.0
+            assert option["learned_rate"] == 0.0  # every option has a goal: β never ends it
+            ended = option["goal_rate"] + option["timeout_rate"]
+            assert 0.0 <= ended <= 1.0
 
 
 def test_nudge_eval_text_and_deterministic(trained_run: Path) -> None:

@@ -69,9 +69,9 @@ def test_nudge_plot_writes_every_figure(trained_run: Path, tmp_path: Path) -> No
     names = sorted(p.name.replace(trained_run.name, "RUN") for p in tmp_path.glob("*.png"))
     assert names == [
         "RUN-choices.png",
+        "RUN-goals.png",
         "RUN-lengths.png",
         "RUN-shares.png",
-        "RUN-terminations.png",
         "learning-curves.png",
     ]
     assert all(p.read_bytes().startswith(PNG) for p in tmp_path.glob("*.png"))

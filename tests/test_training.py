@@ -153,8 +153,8 @@ def test_a_mismatched_option_checkpoint_is_named(tmp_path: Path) -> None:
         (ROOT / "rules" / "meetingroom.pl")
         .read_text()
         .replace(
-            "with hidden = [16, 16].\n:- option to_elevator",
-            'with hidden = [16, 16], checkpoint = "small.pt".\n:- option to_elevator',
+            "with hidden = [64, 64], extrinsic = 1.0.\n:- option to_elevator",
+            'with hidden = [64, 64], checkpoint = "small.pt".\n:- option to_elevator',
         )
     )
     (tmp_path / "rules.pl").write_text(text)

@@ -168,3 +168,50 @@ def test_a_child_without_a_goal_learns_from_its_parents_reward(tmp_path: Path) -
     w = [0.2, 0.0]  # U_parent(s'): V_parent(s_1), then 0 at the parent's goal
     expected = [-0.5 + 0.5 * (0.5 * 0.4 + 0.5 * w[0]), 0.5 + 0.5 * (0.5 * 0.4 + 0.5 * w[1])]
     assert child.tolist() == pytest.approx(expected)
+
+
+def test_pretrain_trains_an_option_on_its_goal_in_a_users_env(tmp_path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from nudge_dsl.cli.app import app
+
+    example = Path(__file__).resolve().parent.parent / "examples" / "custom_env"
+    for name in ("corridor.py", "valuations.py", "corridor_options.pl"):
+        (tmp_path / name).write_text((example / name).read_text())
+    rule_file = tmp_path / "corridor_options.pl"
+    runner = CliRunner()
+    result = runner.invoke(
+        app,
+        ["pretrain", str(rule_file), "--option", "to_goal", "--steps", "4096", "-o",
+         str(tmp_path / "to_goal.pt")],
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    assert "on its goal (`until` on line 12)" in result.output
+    text = rule_file.read_text().replace("within 20.", 'within 20 with checkpoint = "to_goal.pt".')
+    rule_file.write_text(text)
+    program = lower_file(str(rule_file))
+    agent = Agent(describe(program, "logic", 2), program, CompileOptions())
+    saved = torch.load(tmp_path / "to_goal.pt", weights_only=True)
+    assert torch.equal(agent.option_state(0)["actor.0"], saved["actor.0"])  # it loads
+    env, reached = program.environment.factory(length=8), 0  # greedy, it walks to the goal
+    for seed in range(20):
+        obs, _ = env.reset(seed=seed)
+        for _ in range(20):
+            logits, _ = agent.option_policies(agent.features(torch.as_tensor(obs)[None]))
+            obs, _, terminated, _, _ = env.step(int(logits[0, 0, :2].argmax()))
+            if terminated:
+                reached += 1
+                break
+    assert reached == 20
+
+
+def test_pretrain_refuses_an_option_without_a_goal(tmp_path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from nudge_dsl.cli.app import app
+
+    path = tmp_path / "plain.pl"
+    path.write_text(HEADER + f":- option a(agent) over [{MOVES}].\na(X) :- on_target_floor(X).\n")
+    result = CliRunner().invoke(app, ["pretrain", str(path), "--option", "a"])
+    assert result.exit_code == 1
+    assert "plain.pl:5: option `a` has no goal to pretrain on" in result.output

@@ -83,3 +83,11 @@ def door(
 
 def at_goal(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
     return (obs[:, LAYOUT.goal_delta] == 0).all(dim=1).float()
+
+
+def goal_dir(obs: torch.Tensor, agent: torch.Tensor, direction: torch.Tensor) -> torch.Tensor:
+    """`goal_dir(agent, D)`: the goal lies in direction D (the `dir` type: n, e, s, w)."""
+    import torch
+
+    dx, dy = obs[:, 0:1], obs[:, 1:2]  # goal − position
+    return torch.cat((dy < 0, dx > 0, dy > 0, dx < 0), dim=1)[:, direction].float()

@@ -275,12 +275,13 @@ def plot_runs(directories: list[Path], out: Path, checkpoint: str = "best", seed
                 out / f"{name}-choices.png",
             )
         )
-        if betas is not None:
+        learned = [i for i, o in enumerate(agent.spec.options) if not o.has_goal]
+        if betas is not None and learned:  # an option with a goal never reads its β
             written.append(
                 plot_grid(
                     probe,
-                    betas,
-                    options,
+                    betas[:, learned],
+                    [options[i] for i in learned],
                     f"termination probability β ({name})",
                     out / f"{name}-terminations.png",
                 )

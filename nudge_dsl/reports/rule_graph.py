@@ -214,18 +214,21 @@ def to_tree(graph: RuleGraph) -> Tree:
         for edge in (e for e in into.get(head.id, []) if e.label == "until"):
             goal = branch.add(graph.node(edge.source).label)
             for body in into.get(edge.source, []):
-                literal = graph.node(body.source)
-                goal.add(f"{'not ' if body.negated else ''}{literal.label} ({literal.kind})")
+                goal.add(_literal_line(graph, into, body))
         for edge in (e for e in into.get(head.id, []) if e.label not in ("chooses", "until")):
             weight = f"{edge.label} :: " if edge.label else ""
             rule = branch.add(f"{graph.node(edge.source).label}  {weight}{texts[edge.source]}")
             for body in into.get(edge.source, []):
-                literal = graph.node(body.source)
-                origin = [graph.node(e.source).label for e in into.get(literal.id, [])]
-                where = f" ← {', '.join(origin)}" if literal.kind == "valuation" and origin else ""
-                negation = "not " if body.negated else ""
-                rule.add(f"{negation}{literal.label} ({literal.kind}){where}")
+                rule.add(_literal_line(graph, into, body))
     return tree
+
+
+def _literal_line(graph: RuleGraph, into: dict[str, list[Edge]], body: Edge) -> str:
+    """A body or goal literal, and where a valuation's values come from."""
+    literal = graph.node(body.source)
+    origin = [graph.node(e.source).label for e in into.get(literal.id, [])]
+    where = f" ← {', '.join(origin)}" if literal.kind == "valuation" and origin else ""
+    return f"{'not ' if body.negated else ''}{literal.label} ({literal.kind}){where}"
 
 
 def tree_text(graph: RuleGraph, width: int = 100) -> str:

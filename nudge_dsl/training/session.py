@@ -399,6 +399,7 @@ def checkpoint_state(session: Session) -> dict:
                     "option": trainer.hierarchy.option,
                     "local": trainer.hierarchy.local,
                     "needs": trainer.hierarchy.needs,
+                    "elapsed": trainer.hierarchy.elapsed,
                 }
                 if trainer.hierarchy is not None
                 else {}
@@ -519,6 +520,8 @@ def _restore_training_state(session: Session, state: dict, agent_only: bool) -> 
         hierarchy = trainer.hierarchy
         hierarchy.option, hierarchy.local = rollout["option"], rollout["local"]
         hierarchy.needs = rollout["needs"]
+        # steps each running option has run, for time-outs (older checkpoints: the arcs')
+        hierarchy.elapsed = rollout.get("elapsed", rollout["arc_length"].clone())
     env = trainer.env.unwrapped if hasattr(trainer.env, "unwrapped") else trainer.env
     if state["env"] and hasattr(env, "load_state_dict"):
         env.load_state_dict(state["env"])

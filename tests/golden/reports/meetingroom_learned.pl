@@ -7,12 +7,19 @@
 :- valuation below_target(agent).
 :- valuation above_target(agent).
 :- valuation in_elevator(agent).
+:- valuation at_target(agent).
 :- option to_target(agent) over [north, east, south, west, next, prev]
-    with hidden = [16, 16].
+    until at_target(agent)
+    within 40
+    with hidden = [64, 64], extrinsic = 1.0.
 :- option to_elevator(agent) over [north, east, south, west, next, prev]
-    with hidden = [16, 16].
+    until in_elevator(agent)
+    within 40
+    with hidden = [64, 64], extrinsic = 1.0.
 :- option switch_floor(agent) over [north, east, south, west, next, prev]
-    with hidden = [16, 16].
+    until on_target_floor(agent)
+    within 10
+    with hidden = [64, 64], extrinsic = 1.0.
 
 % to_target/1
 0.93 :: to_target(X) :- on_target_floor(X).
