@@ -17,6 +17,7 @@ from nudge_dsl.training.config import load
 
 ROOT = Path(__file__).resolve().parent.parent
 TWO_LEVELS = ROOT / "rules" / "meetingroom_two_levels.pl"
+LEARNED_ENDS = ROOT / "tests" / "fixtures" / "two_levels_learned_ends.pl"  # no goals
 HEADER = """:- env meetingroom with n_buildings = 1, n_floors = 2.
 :- type agent = [agent].
 :- valuation on_target_floor(agent).
@@ -62,7 +63,7 @@ def test_bad_hierarchies_are_refused_with_the_line(tmp_path: Path, text: str, me
 
 
 def two_level_agent() -> Agent:
-    program = lower_file(str(TWO_LEVELS))
+    program = lower_file(str(LEARNED_ENDS))
     torch.manual_seed(0)
     return Agent(describe(program, "logic", 58), program, CompileOptions())
 

@@ -134,6 +134,6 @@ class GoalChecks(CheckerState):
 
 
 def _matches(goal: _Key, found: _Key) -> bool:
-    if goal[:2] != found[:2]:
+    if goal[:2] != found[:2] or len(goal[2]) != len(found[2]):  # E102 reports an arity
         return False
     return all(g is None or g == f for g, f in zip(goal[2], found[2], strict=True))
