@@ -2,10 +2,10 @@
 
 Each of `episodes` environments runs its first episode to the end; success means
 reaching the goal before truncation. The agent samples its choices as in training, or,
-with `greedy`, takes the most probable meta choice and action (terminations are still
-sampled, since β is a probability of stopping). A `chooser` replaces the trained meta
-policy (a distilled program, say); `watch` sees every meta decision the trained policy
-faces, for agreement counts.
+with `greedy`, takes the most probable meta choice and action (terminations by β are
+still sampled, since β is a probability of stopping; goals and time-outs are not
+random). A `chooser` replaces the trained meta policy (a distilled program, say);
+`watch` sees every meta decision the trained policy faces, for agreement counts.
 """
 
 from __future__ import annotations
