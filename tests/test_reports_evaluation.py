@@ -50,7 +50,7 @@ def test_nudge_eval_reports_options_in_json(trained_run: Path) -> None:
     for option in data["options"]:
         if option["share"]:
             assert option["mean_length"] >= 1.0 and 0 < option["termination_rate"] <= 1.0
-            assert option["learned_rate"] == 0.0  # every option has a goal: β never ends it
+            assert option["learned_rate"] is None  # every option has a goal: β never ends it
             ended = option["goal_rate"] + option["timeout_rate"]
             assert 0.0 <= ended <= 1.0
 

@@ -128,6 +128,17 @@ def policy_on_grid(session: Session, probe: GridProbe) -> tuple[np.ndarray, np.n
 # --- figures --------------------------------------------------------------------------------
 
 
+def _label_steps(axis) -> None:
+    """Steps on the x axis as 250k or 1.5M, so long budgets' tick labels do not collide."""
+    from matplotlib.ticker import FuncFormatter
+
+    def label(x: float, _position) -> str:
+        return f"{x / 1e6:g}M" if abs(x) >= 1e6 else f"{x / 1e3:g}k" if x else "0"
+
+    axis.xaxis.set_major_formatter(FuncFormatter(label))
+    axis.set_xlabel("environment steps")
+
+
 def plot_learning_curves(runs: list[RunMetrics], path: Path) -> Path:
     plt = pyplot()
     figure, axes = plt.subplots(1, 2, figsize=(11, 4))
@@ -142,7 +153,7 @@ def plot_learning_curves(runs: list[RunMetrics], path: Path) -> Path:
                 axis.fill_between(
                     band.steps, band.low, band.high, alpha=0.2, color=line.get_color()
                 )
-        axis.set_xlabel("environment steps")
+        _label_steps(axis)
         axis.set_title(title)
         axis.grid(alpha=0.3)
     axes[0].set_ylim(0, 1)
@@ -211,7 +222,7 @@ def plot_option_series(
                 axis.set_ylim(0, 1.02)
             else:
                 axis.set_yscale("log")
-        axis.set_xlabel("environment steps")
+        _label_steps(axis)
         axis.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
         axis.grid(alpha=0.3)
     axes[0, 0].set_title(f"{title}: {run.name}", fontsize=9)

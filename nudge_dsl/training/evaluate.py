@@ -101,6 +101,14 @@ def evaluate(
         return _evaluate(agent, env, episodes, seed, greedy, chooser, watch)
 
 
+def _ending_shares(counts: np.ndarray, runs: float, option) -> list[float]:
+    """Goal, time-out and learned-end shares of an option's executions; NaN where the
+    option cannot end that way (no goal, no time-out, or a goal instead of β)."""
+    applies = (option.has_goal, option.timeout > 0, not option.has_goal)
+    pairs = zip(counts, applies, strict=True)
+    return [float(c / runs) if runs and a else math.nan for c, a in pairs]
+
+
 def _evaluate(agent, env, episodes, seed, greedy, chooser, watch) -> Evaluation:
     obs = torch.as_tensor(env.reset(seed=seed)[0])
     n, k = episodes, len(agent.spec.options)
@@ -158,7 +166,7 @@ def _evaluate(agent, env, episodes, seed, greedy, chooser, watch) -> Evaluation:
             float(option_steps[i] / steps) if steps else 0.0,
             float(option_steps[i] / option_runs[i]) if option_runs[i] else math.nan,
             float(option_runs[i] / option_steps[i]) if option_steps[i] else math.nan,
-            *(endings[:, i] / option_runs[i] if option_runs[i] else np.full(3, math.nan)).tolist(),
+            *_ending_shares(endings[:, i], option_runs[i], option),
         )
         for i, option in enumerate(agent.spec.options)
     )

@@ -484,12 +484,14 @@ class OptionPPO:
             row[f"length_{name}"] = float(stats.option_arc_steps[k] / arcs) if arcs else math.nan
             steps = stats.option_steps[k]
             row[f"beta_{name}"] = float(stats.option_beta[k] / steps) if steps else math.nan
-            for label, counts in (
-                ("goal", stats.option_goals),
-                ("timeout", stats.option_timeouts),
-                ("learned_end", stats.option_learned),
+            option = self.agent.spec.options[k]
+            for label, counts, applies in (  # NaN where the option cannot end that way
+                ("goal", stats.option_goals, option.has_goal),
+                ("timeout", stats.option_timeouts, option.timeout > 0),
+                ("learned_end", stats.option_learned, not option.has_goal),
             ):
-                row[f"{label}_{name}"] = float(counts[k] / arcs) if arcs else math.nan
+                shared = float(counts[k] / arcs) if arcs and applies else math.nan
+                row[f"{label}_{name}"] = shared
         self.stats = self._fresh_statistics()
         return row
 
