@@ -55,7 +55,7 @@ CODES: dict[str, Code] = {
         Code("E119", Severity.ERROR, "empty type"),
         Code("E120", Severity.ERROR, "argument type that cannot be inferred"),
         Code("E121", Severity.ERROR, "goal that reads an option or action head"),
-        Code("E122", Severity.ERROR, "time-out below one step"),
+        Code("E122", Severity.ERROR, "time-out outside 1 to 2**31 - 1 steps"),
         Code("W201", Severity.WARNING, "singleton variable"),
         Code("W202", Severity.WARNING, "duplicate rule"),
         Code("W203", Severity.WARNING, "unused declaration"),

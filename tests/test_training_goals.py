@@ -158,16 +158,17 @@ def test_a_child_without_a_goal_learns_from_its_parents_reward(tmp_path: Path) -
         ended=[[False, True], [True, True]],
         meta_value=[9.0, 9.0, 9.0],
     )
-    acting, _ = trainer._option_batches(rollout, rollout.obs)
+    acting, ending = trainer._option_batches(rollout, rollout.obs)
     parent, child = acting["target"][:1], acting["target"][1:]
     # parent: one pick over the two-step arc −0.5 − 0.5·γ + 1·γ² … then its goal: 0
     # (its child ended after step 0, so the arc is step 0: −0.5 + γ·U_parent(s_1) with
     # U_parent = V_parent(s_1) = 0.2 while the goal does not yet hold)
     assert parent.tolist() == pytest.approx([-0.5 + 0.5 * 0.2])
-    # child: the parent's reward (−0.5, then 1 − 0.5) and, on stopping, the parent's U
-    w = [0.2, 0.0]  # U_parent(s'): V_parent(s_1), then 0 at the parent's goal
-    expected = [-0.5 + 0.5 * (0.5 * 0.4 + 0.5 * w[0]), 0.5 + 0.5 * (0.5 * 0.4 + 0.5 * w[1])]
+    # child: the parent's reward (−0.5, then 1 − 0.5) and, on stopping, the parent's U; at
+    # the parent's goal the child ends for sure, so U = W = 0 there, whatever its β
+    expected = [-0.5 + 0.5 * (0.5 * 0.4 + 0.5 * 0.2), 0.5 + 0.5 * 0.0]
     assert child.tolist() == pytest.approx(expected)
+    assert ending["option"].tolist() == [1]  # its terminator trains on step 0 only
 
 
 def test_pretrain_trains_an_option_on_its_goal_in_a_users_env(tmp_path: Path) -> None:
@@ -215,3 +216,22 @@ def test_pretrain_refuses_an_option_without_a_goal(tmp_path: Path) -> None:
     result = CliRunner().invoke(app, ["pretrain", str(path), "--option", "a"])
     assert result.exit_code == 1
     assert "plain.pl:5: option `a` has no goal to pretrain on" in result.output
+
+
+def test_a_time_out_ends_a_learned_option_for_sure_and_costs_no_deliberation(
+    tmp_path: Path,
+) -> None:
+    trainer = trainer_of(
+        tmp_path,
+        f":- option a(agent) over [{MOVES}] within 2.\na(X) :- on_target_floor(X).\n",
+        gamma=0.5,
+        deliberation_cost=0.2,
+    )
+    rollout = rollout_of(
+        1, reward=[0.0, 0.0], value=[0.0, 0.0], next_value=[0.6, 0.4], beta=[0.25, 0.25],
+        meta_value=[0.0, 1.0, 2.0], timed_out=[False, True], ended=[False, True],
+    )  # fmt: skip
+    acting, ending = trainer._option_batches(rollout, rollout.obs)
+    expected = [0.5 * (0.75 * 0.6 + 0.25 * 0.8), 0.5 * 2.0]  # the time-out: U = W(s'), no η
+    assert acting["target"].tolist() == pytest.approx(expected)
+    assert len(ending["features"]) == 1  # the terminator trains on step 0, not the time-out

@@ -15,17 +15,19 @@ from nudge_dsl import ast
 from .state import CheckerState
 
 _Key = tuple[bool, str, tuple[str | None, ...]]  # (negated, predicate, constant or None)
+MAX_TIMEOUT = 2**31 - 1  # steps; the runtime counts them in int64 tensors
 
 
 class GoalChecks(CheckerState):
     def check_goals(self) -> None:
         for decl in self.options.values():
-            if decl.timeout is not None and decl.timeout < 1:
+            if decl.timeout is not None and not 1 <= decl.timeout <= MAX_TIMEOUT:
                 self.report(
                     decl.timeout_span,
                     "E122",
                     f"option `{decl.signature.name}` times out after {decl.timeout} steps",
-                    "a time-out counts steps the option runs: write `within 1` or more",
+                    f"a time-out counts steps the option runs: write `within N` with N from "
+                    f"1 to {MAX_TIMEOUT:,}",
                 )
             if decl.goal:
                 self.check_goal(decl)
@@ -35,14 +37,16 @@ class GoalChecks(CheckerState):
         for literal in decl.goal:
             known = self.check_atom(literal.atom)
             usable &= known
-            info = self.predicates.get(literal.atom.predicate)
-            if known and info.kind in ("option", "action"):
+            path = self._path_to_a_choice(literal.atom.predicate) if known else None
+            if path is not None:
                 usable = False
+                head = self.predicates[path[-1]]
+                through = f" (through {' → '.join(path)})" if len(path) > 1 else ""
                 self.report(
                     literal.atom.name_span,
                     "E121",
-                    f"the goal of `{decl.signature.name}` reads the {info.kind} head "
-                    f"`{literal.atom.predicate}`, which is a choice of the meta policy, "
+                    f"the goal of `{decl.signature.name}` reads the {head.kind} head "
+                    f"`{head.name}`{through}, which is a choice of the meta policy, "
                     "not a fact of the state",
                     "name a valuation or a derived predicate that says the sub-task is done",
                 )
@@ -50,6 +54,22 @@ class GoalChecks(CheckerState):
             outcome = "the goal can never hold"
             self.check_atom_types([lit.atom for lit in decl.goal], id(decl), outcome)
         self.check_goal_safety(decl)
+
+    def _path_to_a_choice(self, predicate: str) -> list[str] | None:
+        """Predicates from `predicate` through derived rules to an option or action head."""
+        stack, seen = [[predicate]], {predicate}
+        while stack:
+            path = stack.pop()
+            info = self.predicates.get(path[-1])
+            if info is not None and info.kind in ("option", "action"):
+                return path
+            for rule in self.program.rules:
+                if rule.head.predicate == path[-1] and info is not None and info.kind == "derived":
+                    for literal in rule.body:
+                        if literal.atom.predicate not in seen:
+                            seen.add(literal.atom.predicate)
+                            stack.append([*path, literal.atom.predicate])
+        return None
 
     def check_goal_safety(self, decl: ast.OptionDecl) -> None:
         bound = {arg.name for lit in decl.goal if not lit.negated for arg in lit.atom.variables()}
@@ -92,7 +112,11 @@ class GoalChecks(CheckerState):
                 )
                 continue
             rules = [rule for rule in self.program.rules if rule.head.predicate == name]
-            if rules and all(self._implies(rule, goal) for rule in rules):
+            names = [
+                v.name for lit in decl.goal for v in lit.atom.variables() if not v.is_anonymous
+            ]
+            shared = len(names) != len(set(names))  # a join: literal-by-literal would not do
+            if rules and not shared and all(self._implies(rule, goal) for rule in rules):
                 self.report(
                     decl.goal[0].span.to(decl.goal[-1].span),
                     "W206",

@@ -353,6 +353,7 @@ class OptionPPO:
         stream = rollout.reward  # what the level above learns from
         eta = config.deliberation_cost
         acting, ending = [], []
+        forced_above = torch.zeros_like(rollout.valid)  # an option above ended by goal or time
         for level in range(depth):
             option = rollout.option[..., level]
             value = rollout.option_value[..., level]
@@ -361,9 +362,10 @@ class OptionPPO:
             reached, timed_out = rollout.goal_reached[..., level], rollout.timed_out[..., level]
             own_goal = agent.option_has_goal[option]
             reward = torch.where(own_goal, self._intrinsic(option, reached, rollout.reward), stream)
-            learned_stop = torch.where(timed_out, 1.0, rollout.next_beta[..., level])
+            forced = timed_out | forced_above  # ends for sure, and costs no deliberation
+            learned_stop = torch.where(forced, 1.0, rollout.next_beta[..., level])
             stop = torch.where(own_goal, reached.float(), learned_stop)  # P(ends on s')
-            after = torch.where(own_goal, 0.0, above - eta)  # what its end is worth
+            after = torch.where(own_goal, 0.0, torch.where(forced, above, above - eta))
             arrival = (1 - stop) * next_value + stop * after  # U(s'), on arrival in s'
             if level == depth - 1:  # over actions: a pick every step (GAEO)
                 advantage = advantages.option_advantages(
@@ -380,7 +382,7 @@ class OptionPPO:
                 )  # fmt: skip
                 advantage = target - value
                 picks = valid & rollout.decided[..., level]
-            stops = valid & ~over & child_ended & ~own_goal & ~timed_out  # β decided these
+            stops = valid & ~over & child_ended & ~own_goal & ~forced  # β decided these
             acting.append(
                 {
                     "features": features[picks],
@@ -400,6 +402,7 @@ class OptionPPO:
                 }
             )
             above, stream = arrival, reward
+            forced_above = forced_above | reached | timed_out
         return [_concatenated(acting), _concatenated(ending)]
 
     def _intrinsic(

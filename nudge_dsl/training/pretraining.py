@@ -40,10 +40,11 @@ class GoalTask(gym.Wrapper):
     holds on the new observation, less `cost` per step; the episode ends there, or as a
     truncation after `timeout` steps (0: none), or when the environment ends it."""
 
-    def __init__(self, env, goals: GoalProgram, option: int, timeout: int, bonus, cost):
+    def __init__(self, env, goals: GoalProgram, option: int, timeout: int, bonus, cost, outcomes):
         super().__init__(env)
         self.goals, self.option, self.timeout = goals, option, timeout
         self.bonus, self.cost, self.steps = bonus, cost, 0
+        self.outcomes = outcomes  # one bool per finished episode: did it reach the goal
 
     def reset(self, **kwargs):
         self.steps = 0
@@ -58,6 +59,8 @@ class GoalTask(gym.Wrapper):
         reward = self.bonus * reached - self.cost
         timed_out = self.timeout > 0 and self.steps >= self.timeout
         info = {**info, "is_success": reached}
+        if reached or terminated or truncated or timed_out:
+            self.outcomes.append(reached)
         return obs, reward, terminated or reached, truncated or timed_out, info
 
 
@@ -100,8 +103,9 @@ def pretrain(
             f"{rule_file}: option `{option}` chooses among options; pretrain the options "
             "below it (those over actions) instead"
         )
+    outcomes: list[bool] = []  # episodes of the goal task, ended on the goal or not
     if goal is None:
-        env = _goal_task_env(program, rule_file, target, index, names, config, floors)
+        env = _goal_task_env(program, rule_file, target, index, names, config, floors, outcomes)
         task = f"its goal (`until` on line {_line_of(program, option)})"
     else:
         keywords = environment_keywords(program, _sub_task(program, rule_file, goal, floors))
@@ -128,7 +132,10 @@ def pretrain(
     whole = Agent(full, program, CompileOptions(), load_checkpoints=False)
     _copy_into_option(learner, whole, index)
     save_option(whole, index, output)
-    recent = [r["success"] for r in rows[-5:] if r["success"] == r["success"]]
+    if outcomes:  # the goal task's own count: the env ending an episode is no success
+        recent = outcomes[-200:]
+    else:
+        recent = [r["success"] for r in rows[-5:] if r["success"] == r["success"]]
     success = sum(recent) / len(recent) if recent else float("nan")
     return (
         f"pretrained `{option}` on {task} for {trainer.steps:,} steps; "
@@ -136,7 +143,7 @@ def pretrain(
     )
 
 
-def _goal_task_env(program, rule_file, target: OptionSpec, index, names, config, floors):
+def _goal_task_env(program, rule_file, target: OptionSpec, index, names, config, floors, outcomes):
     if not target.has_goal:
         raise SessionError(
             f"{rule_file}:{_line_of(program, target.name)}: option `{target.name}` has no goal "
@@ -155,7 +162,8 @@ def _goal_task_env(program, rule_file, target: OptionSpec, index, names, config,
     keywords = environment_keywords(program)
 
     def one():
-        return GoalTask(make_env(program, keywords), goals, index, target.timeout, bonus, cost)
+        env = make_env(program, keywords)
+        return GoalTask(env, goals, index, target.timeout, bonus, cost, outcomes)
 
     try:
         return gym.vector.SyncVectorEnv([one for _ in range(config.num_envs)])
