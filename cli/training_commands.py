@@ -120,15 +120,22 @@ def _split_setting(item: str) -> tuple[str, str]:
 
 
 def status_text(row: dict) -> str:
-    """One update's figures; `–` where no episode has ended yet."""
+    """One update's figures; `–` where no episode has ended yet. Per option: its mean
+    execution length, and the share reaching its goal where it has one (`to_door=9.1/95%`)."""
     lengths = " ".join(
-        f"{k[7:]}={v:.1f}" for k, v in row.items() if k.startswith("length_") and v == v
+        f"{k[7:]}={v:.1f}{_goal_share(row.get('goal_' + k[7:], math.nan))}"
+        for k, v in row.items()
+        if k.startswith("length_") and v == v
     )
     figures = (
         f"{row['steps_per_s']:,.0f} steps/s  return {_figure(row['return'], '{:.2f}')}  "
         f"success {_figure(row['success'], '{:.0%}')}"
     )
     return f"{figures}  {lengths}".rstrip()
+
+
+def _goal_share(value: float) -> str:
+    return "" if math.isnan(value) else f"/{value:.0%}"
 
 
 def _figure(value: float, pattern: str) -> str:

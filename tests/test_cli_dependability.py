@@ -309,6 +309,8 @@ def test_a_short_run_says_how_its_steps_round_and_where_it_is(tmp_path: Path) ->
 def test_status_text_shows_a_dash_before_any_episode_ends() -> None:
     row = {"steps_per_s": 1000.0, "return": math.nan, "success": math.nan}
     assert status_text(row) == "1,000 steps/s  return –  success –"
+    ran = {**row, "length_a": 9.14, "goal_a": 0.951, "length_b": 2.0, "goal_b": math.nan}
+    assert status_text(ran).endswith("success –  a=9.1/95% b=2.0")  # b has no goal
 
 
 def test_checkpoints_are_written_by_time_as_well_as_by_updates(tmp_path: Path) -> None:
