@@ -130,13 +130,15 @@ class Keyword:
 
 @dataclass(frozen=True)
 class EnvDecl:
-    """`:- env meetingroom with n_floors = 4.` or `:- env "corridor.py:Corridor".`"""
+    """`:- env meetingroom with n_floors = 4.`, `:- env "corridor.py:Corridor".` or
+    `:- env gym("CartPole-v1").`"""
 
     name: str
     keywords: tuple[Keyword, ...] = ()
     span: Span = _span()
     name_span: Span = _span()
     is_reference: bool = False  # a quoted "module:Class" or "file.py:Class"
+    is_gym_id: bool = False  # `gym("ID")`: any id gymnasium has registered
 
 
 @dataclass(frozen=True)

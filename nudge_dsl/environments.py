@@ -49,6 +49,8 @@ class EnvironmentInfo:
     gym_id: str | None = None  # how the runtime makes it: `gymnasium.make(gym_id, **keywords)`
     factory: Callable | None = None  # or by calling this with the keywords
     probe: Callable[[dict, int], GridProbe] | None = None  # (keywords, seed) → a grid probe
+    adapter: Callable | None = None  # wraps each made env (a gymnasium id's features)
+    nudge_keywords: tuple[str, ...] = ()  # keywords nudge reads itself, not passed to make
 
     def keyword(self, name: str) -> KeywordSpec | None:
         return next((spec for spec in self.keywords if spec.name == name), None)
@@ -63,6 +65,16 @@ class EnvironmentLookup:
 
 
 EnvironmentResolver = Callable[[str], EnvironmentLookup]
+
+
+SUCCESS = KeywordSpec(
+    "success",
+    str,
+    'how an episode counts as a success: "auto" (the default: `info["is_success"]` where the '
+    'env reports it, else "goal"), "info", "goal" (it terminates with a positive last '
+    'reward) or "survival" (it lasts to the time limit)',
+)
+SUCCESS_RULES = ("auto", "info", "goal", "survival")
 
 
 def known_environments() -> list[str]:

@@ -118,6 +118,7 @@ def format_signature(signature: ast.Signature) -> str:
 def _format_declaration(decl: ast.Declaration) -> str:
     if isinstance(decl, ast.EnvDecl):
         name = format_string(decl.name) if decl.is_reference else decl.name
+        name = f"gym({format_string(decl.name)})" if decl.is_gym_id else name
         return _with_keywords(f":- env {name}", decl.keywords)
     if isinstance(decl, ast.TypeDecl):
         return f":- type {decl.name} = [{', '.join(c.name for c in decl.constants)}]."

@@ -534,9 +534,21 @@ def _decode_string(token: Token, parser: _ClauseParser) -> str:
     return re.sub(r"\\(.)", replace, token.value[1:-1])
 
 
-def _build_env(tree: Tree, span: Span, parser: _ClauseParser) -> ast.EnvDecl:
-    (token,) = _tokens(tree, "NAME", "STRING")
+def _build_env(tree: Tree, span: Span, parser: _ClauseParser) -> ast.EnvDecl | None:
     keywords = _build_keywords(tree, parser)
+    for gym_id in _subtrees(tree, "gym_id"):
+        word, string = _tokens(gym_id, "NAME", "STRING")
+        if word.value != "gym":
+            parser.report(
+                _token_span(word),
+                "E111",
+                f"`{word.value}(...)` names no kind of environment",
+                'a gymnasium id is written `gym("CartPole-v1")`',
+            )
+            return None
+        id_span = _token_span(string)
+        return ast.EnvDecl(_decode_string(string, parser), keywords, span, id_span, is_gym_id=True)
+    (token,) = _tokens(tree, "NAME", "STRING")
     if token.type == "STRING":
         reference = _decode_string(token, parser)
         return ast.EnvDecl(reference, keywords, span, _token_span(token), is_reference=True)

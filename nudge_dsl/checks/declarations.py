@@ -6,6 +6,8 @@ import math
 
 from nudge_dsl import ast, bindings
 from nudge_dsl.environments import (
+    SUCCESS,
+    SUCCESS_RULES,
     EnvironmentInfo,
     environment_from_reference,
     known_environments,
@@ -31,8 +33,8 @@ class DeclarationChecks(CheckerState):
                 )
                 continue
             self.environment_decl = decl
-            if decl.is_reference:
-                lookup = environment_from_reference(decl.name, self.source.directory)
+            if decl.is_reference or decl.is_gym_id:
+                lookup = self.lookup_environment(decl)
                 if lookup.info is None:
                     self.report(
                         decl.name_span, "E111", f"environment `{decl.name}`: {lookup.problem}"
@@ -53,10 +55,26 @@ class DeclarationChecks(CheckerState):
             self.environment = lookup.info
             self.check_env_keywords(decl, lookup.info)
 
+    def lookup_environment(self, decl: ast.EnvDecl):
+        if decl.is_reference:
+            return environment_from_reference(decl.name, self.source.directory)
+        from nudge_dsl.gym_adapter import environment_from_gym_id  # imports gymnasium
+
+        keywords = {k.name: plain_value(k.value) for k in decl.keywords if k.name != SUCCESS.name}
+        return environment_from_gym_id(decl.name, keywords, self.source.directory)
+
     def check_env_keywords(self, decl: ast.EnvDecl, info: EnvironmentInfo) -> None:
         seen: set[str] = set()
         for keyword in decl.keywords:
-            spec = info.keyword(keyword.name)
+            spec = SUCCESS if keyword.name == SUCCESS.name else info.keyword(keyword.name)
+            if spec is SUCCESS and plain_value(keyword.value) not in SUCCESS_RULES:
+                self.report(
+                    keyword.value_span,
+                    "E116",
+                    f"`success` is one of {', '.join(map(repr, SUCCESS_RULES))}",
+                    SUCCESS.description,
+                )
+                continue
             if keyword.name in seen:
                 self.report(keyword.span, "E116", f"keyword `{keyword.name}` given twice")
             seen.add(keyword.name)
@@ -345,6 +363,13 @@ class DeclarationChecks(CheckerState):
 
 def _looks_like_variable(constant: ast.Constant) -> bool:
     return variable_lookalike(constant.name) is not None
+
+
+def plain_value(value):
+    """A keyword's value as Python: numbers, strings, bools, names as strings, tuples."""
+    if isinstance(value, tuple):
+        return tuple(plain_value(v) for v in value)
+    return getattr(value, "value", value)
 
 
 def _value_has_kind(value: ast.Value, kind: type | tuple[type, ...]) -> bool:

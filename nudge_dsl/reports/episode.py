@@ -7,6 +7,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass
 
+import numpy as np
 import torch
 
 from nudge_dsl.compiler.explain import AtomExplanation, explain
@@ -42,7 +43,7 @@ def episode(session: Session, seed: int, explain_decisions: bool = False) -> Ite
     obs, _ = env.reset(seed=seed)
     choice, needs, step, done = 0, True, 0, False
     while not done:
-        picture = env.render() if getattr(env, "render_mode", None) == "ansi" else None
+        picture = _picture(env, obs)
         batch = torch.as_tensor(obs).unsqueeze(0)
         if hierarchy is not None:
             needs = bool(hierarchy.meta_needed[0])
@@ -80,6 +81,18 @@ def episode(session: Session, seed: int, explain_decisions: bool = False) -> Ite
         )  # fmt: skip
         step += 1
     env.close()
+
+
+def _picture(env, obs) -> str:
+    """The env's `ansi` rendering, a wrapper's `render_text()`, or else the observation."""
+    if getattr(env, "render_mode", None) == "ansi":
+        return env.render()
+    try:
+        return env.get_wrapper_attr("render_text")()
+    except AttributeError:
+        values = np.asarray(obs).ravel()
+        shown = np.array2string(values[:16], precision=3, suppress_small=True)
+        return f"observation {shown}" + (f" … ({values.size} values)" if values.size > 16 else "")
 
 
 def _why(ending, level: int, beta: float) -> str:

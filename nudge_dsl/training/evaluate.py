@@ -21,6 +21,7 @@ from nudge_dsl.runtime.agent import Agent, sample
 from nudge_dsl.runtime.hierarchy import Hierarchy
 
 from . import losses
+from .success import successes
 
 Z_95 = 1.96
 
@@ -94,11 +95,12 @@ def evaluate(
     greedy: bool = False,
     chooser: Chooser | None = None,
     watch: Watcher | None = None,
+    success_rule: str = "auto",
 ) -> Evaluation:
     """`env` is a vector env of `episodes` environments; `seed` seeds them and the sampling."""
     with torch.random.fork_rng(devices=[]):  # the caller's random stream is left as it was
         torch.manual_seed(seed)
-        return _evaluate(agent, env, episodes, seed, greedy, chooser, watch)
+        return _evaluate(agent, env, episodes, seed, greedy, chooser, watch, success_rule)
 
 
 def _ending_shares(counts: np.ndarray, runs: float, option) -> list[float]:
@@ -109,7 +111,7 @@ def _ending_shares(counts: np.ndarray, runs: float, option) -> list[float]:
     return [float(c / runs) if runs and a else math.nan for c, a in pairs]
 
 
-def _evaluate(agent, env, episodes, seed, greedy, chooser, watch) -> Evaluation:
+def _evaluate(agent, env, episodes, seed, greedy, chooser, watch, success_rule) -> Evaluation:
     obs = torch.as_tensor(env.reset(seed=seed)[0])
     n, k = episodes, len(agent.spec.options)
     hierarchy = Hierarchy(agent, n) if k else None
@@ -144,12 +146,12 @@ def _evaluate(agent, env, episodes, seed, greedy, chooser, watch) -> Evaluation:
             np.add.at(option_steps, running[live].ravel(), 1)
         else:
             action = agent.choice_actions[choice]
-        obs, reward, terminated, truncated, _ = env.step(action.numpy())
+        obs, reward, terminated, truncated, info = env.step(action.numpy())
         obs = torch.as_tensor(obs)
         returns += np.where(live, reward, 0.0)
         lengths += live
         done = terminated | truncated
-        success |= live & terminated
+        success |= live & successes(success_rule, terminated, truncated, reward, info)
         finished |= done
         if k:
             _, _, beta = agent.option_outputs(agent.features(obs))

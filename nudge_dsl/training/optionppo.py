@@ -26,6 +26,7 @@ from nudge_dsl.runtime.networks import RunningNorm
 from . import advantages, losses
 from .config import TrainConfig
 from .flat import PackedParameters
+from .success import successes
 
 
 class TrainingError(UserError, RuntimeError):
@@ -77,8 +78,9 @@ class Statistics:
 
 
 class OptionPPO:
-    def __init__(self, agent: Agent, env, config: TrainConfig) -> None:
+    def __init__(self, agent: Agent, env, config: TrainConfig, success_rule="auto") -> None:
         self.agent, self.env, self.config = agent, env, config
+        self.success_rule = success_rule
         self.reward_norm = RunningNorm(())
         self.options = len(agent.spec.options)
         groups = self._parameter_groups()
@@ -187,7 +189,9 @@ class OptionPPO:
                     record[name].append(torch.zeros(n, 1))
                 record["decided"].append(torch.ones(n, 1, dtype=torch.bool))
             record["meta_logp"].append(meta_log_probs.gather(1, choice[:, None]).squeeze(1))
-            next_obs, reward, terminated, truncated, _ = self.env.step(action.numpy())
+            next_obs, reward, terminated, truncated, info = self.env.step(action.numpy())
+            ends = successes(self.success_rule, terminated, truncated, reward, info)
+            succeeded = torch.as_tensor(ends)
             next_obs = torch.as_tensor(next_obs)
             terminated = torch.as_tensor(terminated) & valid
             truncated = torch.as_tensor(truncated) & valid
@@ -210,7 +214,7 @@ class OptionPPO:
                 record["next_beta"].append(beta)
                 record["goal_reached"].append(torch.zeros(n, 1, dtype=torch.bool))
                 record["timed_out"].append(torch.zeros(n, 1, dtype=torch.bool))
-            self._count(valid, running, ended, reward, done, terminated, beta)
+            self._count(valid, running, ended, reward, done, succeeded & valid, beta)
             self.discounted = self.discounted * config.gamma * (~done) + reward
             returns.append(self.discounted[valid])
             for name, value in (
@@ -257,7 +261,7 @@ class OptionPPO:
         ):
             np.add.at(counts, running[why.numpy() & v], 1)
 
-    def _count(self, valid, running, ended, reward, done, terminated, beta) -> None:
+    def _count(self, valid, running, ended, reward, done, succeeded, beta) -> None:
         v = valid.numpy()
         self.episode_return += np.where(v, reward.numpy(), 0.0)
         self.episode_length += v
@@ -274,7 +278,7 @@ class OptionPPO:
         finished = done.numpy()
         rows = np.flatnonzero(finished)
         self.stats.returns.extend(self.episode_return[rows].tolist())
-        self.stats.successes.extend(terminated.numpy()[rows].tolist())
+        self.stats.successes.extend(succeeded.numpy()[rows].tolist())
         self.stats.lengths.extend(self.episode_length[rows].tolist())
         self.episode_return[finished] = 0
         self.episode_length[finished] = 0

@@ -23,8 +23,10 @@ import torch
 
 import nudge_dsl.envs.registration  # noqa: F401  (registers the environments)
 from nudge_dsl import ast
+from nudge_dsl.checks.declarations import plain_value
 from nudge_dsl.compiler import CompileError, CompileOptions, TypedProgram, lower_file
 from nudge_dsl.diagnostics import Diagnostic
+from nudge_dsl.environments import SUCCESS
 from nudge_dsl.errors import UserError
 from nudge_dsl.runtime.agent import Agent, AgentError, describe
 
@@ -70,14 +72,8 @@ class Session:
 
 def environment_keywords(program, overrides: dict | None = None) -> dict:
     decl = program.program.of_kind(ast.EnvDecl)
-    keywords = {k.name: _plain(k.value) for k in decl[0].keywords} if decl else {}
+    keywords = {k.name: plain_value(k.value) for k in decl[0].keywords} if decl else {}
     return keywords | (overrides or {})
-
-
-def _plain(value):
-    if isinstance(value, tuple):
-        return tuple(_plain(v) for v in value)
-    return getattr(value, "value", value)
 
 
 def require_environment(program: TypedProgram) -> None:
@@ -98,34 +94,50 @@ def require_environment(program: TypedProgram) -> None:
     )
 
 
+def env_constructor_keywords(info, keywords: dict) -> dict:
+    """The keywords the environment's constructor takes: without those nudge reads itself."""
+    own = {*info.nudge_keywords, SUCCESS.name}
+    return {name: value for name, value in keywords.items() if name not in own}
+
+
 def make_vector_env(program, count: int, keywords: dict):
     """`count` environments of the rule file's kind; SessionError when they refuse keywords."""
     info = program.environment
+    made = env_constructor_keywords(info, keywords)
     try:
         if info.gym_id is None and info.factory is not None:  # a class named in the rule file
             factory = info.factory
-            return gym.vector.SyncVectorEnv([lambda: factory(**keywords) for _ in range(count)])
+            return gym.vector.SyncVectorEnv([lambda: factory(**made) for _ in range(count)])
         if info.gym_id is None:
             raise SessionError(
                 f"{program.source.name}: environment `{info.name}` has no gymnasium id"
             )
+        if info.adapter is not None:
+            return gym.make_vec(
+                info.gym_id, count, vectorization_mode="sync", wrappers=[info.adapter], **made
+            )
         mode = "vector_entry_point" if gym.spec(info.gym_id).vector_entry_point else "sync"
-        return gym.make_vec(info.gym_id, num_envs=count, vectorization_mode=mode, **keywords)
+        return gym.make_vec(info.gym_id, num_envs=count, vectorization_mode=mode, **made)
     except (ValueError, TypeError) as error:
         raise SessionError(
-            f"{program.source.name}: environment `{info.name}` refused {keywords}: {error}"
+            f"{program.source.name}: environment `{info.name}` refused {made}: {error}"
         ) from None
 
 
 def make_env(program, keywords: dict, render_mode: str | None = None):
     """One environment of the run's kind, for watching an episode."""
     info = program.environment
+    made = env_constructor_keywords(info, keywords)
     if info.gym_id is None and info.factory is not None:
         try:
-            return info.factory(**keywords, render_mode=render_mode)
+            return info.factory(**made, render_mode=render_mode)
         except TypeError:  # a class without render modes
-            return info.factory(**keywords)
-    return gym.make(info.gym_id, render_mode=render_mode, **keywords)
+            return info.factory(**made)
+    env = gym.make(info.gym_id, **made)
+    if render_mode in env.metadata.get("render_modes", ()):  # else watched without pictures
+        env.close()
+        env = gym.make(info.gym_id, render_mode=render_mode, **made)
+    return info.adapter(env) if info.adapter is not None else env
 
 
 def build(
@@ -149,7 +161,7 @@ def build(
         agent = Agent(spec, program, CompileOptions(), load_checkpoints=not resuming)
     except AgentError as error:
         raise SessionError(str(error)) from None
-    trainer = OptionPPO(agent, env, config)
+    trainer = OptionPPO(agent, env, config, keywords.get(SUCCESS.name, "auto"))
     return Session(directory, rule_file, config, trainer, keywords, program)
 
 
@@ -625,4 +637,5 @@ def evaluate_run(session: Session, episodes: int = 200, seed: int = 10_000, gree
     from .evaluate import evaluate
 
     env = make_vector_env(session.program, episodes, session.env_keywords)
-    return evaluate(session.trainer.agent, env, episodes, seed, greedy, **hooks)
+    rule = session.env_keywords.get(SUCCESS.name, "auto")
+    return evaluate(session.trainer.agent, env, episodes, seed, greedy, success_rule=rule, **hooks)
