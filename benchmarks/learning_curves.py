@@ -1,13 +1,15 @@
-"""Learning curves of the agents at equal budgets, on MeetingRoom 1×4, FourRooms or KeyDoor.
+"""Learning curves of the agents at equal budgets: MeetingRoom 1×4, FourRooms, KeyDoor, MiniGrid.
 
     python benchmarks/learning_curves.py [--steps 300000] [--seeds 0 1 2] [--out DIR]
     python benchmarks/learning_curves.py --agents "ω-NUDGE" "NUDGE flat"   # names start so
     python benchmarks/learning_curves.py --task keydoor --steps 500000 --seeds 0 1 2
+    python benchmarks/learning_curves.py --task minigrid_doorkey --steps 150000 --seeds 0 1 2
 
 Trains, on MeetingRoom, ω-NUDGE (options with goals, from scratch), ω-NUDGE over the
 pretrained options, NUDGE flat, neural flat PPO and the neural hierarchy; on FourRooms
 and KeyDoor, ω-NUDGE, NUDGE flat, neural flat PPO and the neural hierarchy over the same
-options. Each runs for `--steps`; prints training success
+options; on MiniGrid's DoorKey and UnlockPickup, ω-NUDGE and neural flat PPO on the same
+object-centric observation. Each runs for `--steps`; prints training success
 (mean over windows of updates) at tenths of the budget, the mean option execution
 lengths, and a final evaluation on 200 fresh episodes; with several seeds, the mean
 evaluation success with its 95% interval. `--out DIR` keeps the run directories, for
@@ -46,6 +48,14 @@ TASKS = {
         ("NUDGE flat", "rules/keydoor_flat.pl", "logic"),
         ("neural flat", "rules/keydoor_flat.pl", "neural"),
         ("neural hierarchy", "rules/keydoor.pl", "neural"),
+    ),
+    "minigrid_doorkey": (
+        ("ω-NUDGE", "rules/minigrid_doorkey.pl", "logic"),
+        ("neural flat", "rules/minigrid_doorkey_flat.pl", "neural"),
+    ),
+    "minigrid_unlockpickup": (
+        ("ω-NUDGE", "rules/minigrid_unlockpickup.pl", "logic"),
+        ("neural flat", "rules/minigrid_unlockpickup_flat.pl", "neural"),
     ),
 }
 

@@ -3,6 +3,7 @@ its groundings stacked, and (in debug mode) its result is checked."""
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -26,6 +27,7 @@ class ValuationCall:
     arguments: tuple[np.ndarray, ...]  # constant indices per argument, one per grounding
     groundings: int
     location: str
+    names: tuple[tuple[str, ...], ...] | None = None  # per argument, its type's constants
 
     def describe(self) -> str:
         name = getattr(self.function, "__qualname__", repr(self.function))
@@ -43,12 +45,24 @@ def plan_valuations(program: TypedProgram, atoms: AtomTable) -> list[ValuationCa
         grid = np.indices(shape, dtype=np.int64).reshape(len(shape), -1) if shape else ()
         span = predicate.span
         location = f"{program.source.name}:{span.line}:{span.column}"
+        function = program.functions[predicate.name]
+        names = tuple(program.types[t] for t in predicate.arg_types)
         calls.append(
             ValuationCall(
-                predicate, program.functions[predicate.name], tuple(grid), count, location
+                predicate, function, tuple(grid), count, location,
+                names if takes_names(function) else None,
             )
-        )
+        )  # fmt: skip
     return calls
+
+
+def takes_names(function: Callable) -> bool:
+    """Whether the function asks for its arguments' constant names (`*, names`)."""
+    try:
+        parameter = inspect.signature(function).parameters.get("names")
+    except (TypeError, ValueError):
+        return False
+    return parameter is not None and parameter.kind is parameter.KEYWORD_ONLY
 
 
 def evaluate(
@@ -61,7 +75,10 @@ def evaluate(
 ) -> torch.Tensor:
     """The (B, K) truth values of one valuation predicate's K groundings."""
     batch = obs.shape[0]
-    result = call.function(obs, *arguments)
+    if call.names is None:
+        result = call.function(obs, *arguments)
+    else:
+        result = call.function(obs, *arguments, names=call.names)
     if not isinstance(result, torch.Tensor):
         raise ValuationError(f"{call.describe()} returned {type(result).__name__}, not a tensor")
     if result.dtype == torch.bool:
