@@ -6,10 +6,12 @@ from __future__ import annotations
 import inspect
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import torch
 
+from nudge_dsl.bindings import FILE_MODULE_PREFIX
 from nudge_dsl.errors import UserError
 
 from .grounding import AtomTable
@@ -31,29 +33,32 @@ class ValuationCall:
 
     def describe(self) -> str:
         name = getattr(self.function, "__qualname__", repr(self.function))
-        module = getattr(self.function, "__module__", "?")
+        module = getattr(self.function, "__module__", None) or "?"
+        code = getattr(self.function, "__code__", None)
+        if module.startswith(FILE_MODULE_PREFIX) and code is not None:
+            module = Path(code.co_filename).name  # a file the rule file binds: name the file
         return f"{self.location}: valuation `{self.predicate.indicator}` ({module}:{name})"
 
 
 def plan_valuations(program: TypedProgram, atoms: AtomTable) -> list[ValuationCall]:
-    calls = []
-    for predicate in program.of_kind("valuation"):
-        if predicate.name not in atoms.offsets:  # no rule reads it
-            continue
-        shape = atoms.shapes[predicate.name]
-        count = atoms.count(predicate.name)
-        grid = np.indices(shape, dtype=np.int64).reshape(len(shape), -1) if shape else ()
-        span = predicate.span
-        location = f"{program.source.name}:{span.line}:{span.column}"
-        function = program.functions[predicate.name]
-        names = tuple(program.types[t] for t in predicate.arg_types)
-        calls.append(
-            ValuationCall(
-                predicate, function, tuple(grid), count, location,
-                names if takes_names(function) else None,
-            )
-        )  # fmt: skip
-    return calls
+    """The calls of the valuations some rule reads, over the atom table's groundings."""
+    return [
+        valuation_call(program, predicate, atoms.shapes[predicate.name])
+        for predicate in program.of_kind("valuation")
+        if predicate.name in atoms.offsets  # no rule reads the rest
+    ]
+
+
+def valuation_call(program: TypedProgram, predicate: Predicate, shape: tuple) -> ValuationCall:
+    """The call of one valuation over every grounding of `shape` (its types' sizes)."""
+    grid = np.indices(shape, dtype=np.int64).reshape(len(shape), -1) if shape else ()
+    count = int(np.prod(shape)) if shape else 1
+    location = f"{program.source.name}:{predicate.span.line}:{predicate.span.column}"
+    function = program.functions[predicate.name]
+    names = tuple(program.types[t] for t in predicate.arg_types)
+    return ValuationCall(
+        predicate, function, tuple(grid), count, location, names if takes_names(function) else None
+    )
 
 
 def takes_names(function: Callable) -> bool:

@@ -23,6 +23,8 @@ from types import ModuleType
 
 from .suggest import did_you_mean
 
+FILE_MODULE_PREFIX = "nudge_dsl_valuations_"  # modules loaded from files next to a rule file
+
 
 @dataclass(frozen=True)
 class Binding:
@@ -108,7 +110,7 @@ def _load_file(path: Path) -> ModuleType:
     key = (path, path.stat().st_mtime)
     if key not in _loaded_files:
         digest = hashlib.sha1(str(path).encode()).hexdigest()[:12]
-        name = f"nudge_dsl_valuations_{path.stem}_{digest}"
+        name = f"{FILE_MODULE_PREFIX}{path.stem}_{digest}"
         spec = importlib.util.spec_from_file_location(name, path)
         if spec is None or spec.loader is None:
             raise ModuleNotFoundError(name=str(path))
@@ -127,3 +129,38 @@ def _module_hint(binding: Binding) -> str:
     if binding.is_file:
         return "the path is relative to the rule file's folder"
     return 'bind with `= "package.module:function"` or `= "file.py"` next to the rule file'
+
+
+def anchor_bindings(program, directory: Path):
+    """The program with every file it names by relative path (`"valuations.py"`, an env
+    class, a `features` file, option checkpoints) made absolute from `directory`: the
+    printed program then reads from wherever it is saved."""
+    from dataclasses import replace
+
+    from . import ast
+
+    def anchored(text: str) -> str:
+        if text.endswith(".pt"):  # an option checkpoint
+            return text if Path(text).is_absolute() else str((directory / text).resolve())
+        binding = parse_binding(text, "", None)
+        if binding is None or not binding.is_file or Path(binding.module).is_absolute():
+            return text
+        path = (directory / binding.module).resolve()
+        return f"{path}:{binding.function}" if ":" in text else str(path)
+
+    def keyword(k):
+        is_file = k.name in ("features", "checkpoint") and isinstance(k.value, str)
+        return replace(k, value=anchored(k.value)) if is_file else k
+
+    clauses = []
+    for clause in program.clauses:
+        if isinstance(clause, ast.ValuationDecl) and clause.binding is not None:
+            clause = replace(clause, binding=anchored(clause.binding))
+        elif isinstance(clause, ast.EnvDecl):
+            name = anchored(clause.name) if clause.is_reference else clause.name
+            keywords = tuple(keyword(k) for k in clause.keywords) if clause.is_gym_id else None
+            clause = replace(clause, name=name, keywords=keywords or clause.keywords)
+        elif isinstance(clause, ast.OptionDecl):
+            clause = replace(clause, keywords=tuple(keyword(k) for k in clause.keywords))
+        clauses.append(clause)
+    return replace(program, clauses=tuple(clauses))

@@ -75,7 +75,12 @@ class ObjectView(gym.ObservationWrapper):
 
     def __init__(self, env: gym.Env):
         super().__init__(env)
-        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (LAYOUT.size,), np.float32)
+        reach = max(env.unwrapped.width, env.unwrapped.height)
+        low, high = np.zeros(LAYOUT.size, np.float32), np.ones(LAYOUT.size, np.float32)
+        for start in range(LAYOUT.slots_start, LAYOUT.view_start, SLOT.size):
+            low[start + SLOT.delta.start : start + SLOT.delta.stop] = -reach
+            high[start + SLOT.delta.start : start + SLOT.delta.stop] = reach
+        self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
 
     def observation(self, observation) -> np.ndarray:
         return encode(self.env.unwrapped, observation["image"])
