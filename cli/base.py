@@ -81,9 +81,13 @@ RunDir = Annotated[
 FormatOption = Annotated[
     OutputFormat, typer.Option("--format", help="`text` for people, `json` for editors and CI.")
 ]
+DEFAULT_CHECKPOINT = Checkpoint.best  # every command that reads a run reads this one
 CheckpointOption = Annotated[
     Checkpoint,
-    typer.Option(help="`latest` (the end of training) or `best` (highest training success)."),
+    typer.Option(
+        help="`best` (highest success, then return, in the periodic evaluations on fresh "
+        "episodes) or `latest` (the end of training)."
+    ),
 ]
 Threads = Annotated[
     int | None,

@@ -11,6 +11,7 @@ from typing import Annotated
 import typer
 
 from .base import (
+    DEFAULT_CHECKPOINT,
     Checkpoint,
     CheckpointOption,
     FormatOption,
@@ -48,7 +49,7 @@ def rules(
     output_format: Annotated[
         RulesFormat, typer.Option("--format", help="`pl`: a rule file; `json`: data.")
     ] = RulesFormat.pl,
-    checkpoint: CheckpointOption = Checkpoint.latest,
+    checkpoint: CheckpointOption = DEFAULT_CHECKPOINT,
 ) -> None:
     """Print the learned program: a valid rule file with each rule's learned weight."""
     from nudge_dsl.training import session as sessions
@@ -68,7 +69,7 @@ def evaluate(
     episodes: Annotated[
         int, typer.Option(min=1, metavar="N", help="Fresh evaluation episodes.")
     ] = 200,
-    checkpoint: CheckpointOption = Checkpoint.best,
+    checkpoint: CheckpointOption = DEFAULT_CHECKPOINT,
     deterministic: Annotated[
         bool, typer.Option(help="Take the most probable choice and action (β still sampled).")
     ] = False,
@@ -114,7 +115,7 @@ def graph(
             "-o", "--output", metavar="FILE", help="Write here: .svg/.png/.pdf draws with Graphviz."
         ),
     ] = None,
-    checkpoint: CheckpointOption = Checkpoint.latest,
+    checkpoint: CheckpointOption = DEFAULT_CHECKPOINT,
 ) -> None:
     """Draw the rule graph: valuation sources, predicates, rules, option and action heads.
 
@@ -168,11 +169,18 @@ def play(
     explain: Annotated[
         bool, typer.Option(help="At each meta decision, show the rule instances behind it.")
     ] = False,
-    checkpoint: CheckpointOption = Checkpoint.best,
+    checkpoint: CheckpointOption = DEFAULT_CHECKPOINT,
     delay: Annotated[
         float, typer.Option(min=0.0, metavar="SECONDS", help="Pause after each step.")
     ] = 0.0,
     threads: Threads = None,
+    color: Annotated[
+        bool | None,
+        typer.Option(
+            "--color/--no-color",
+            help="Keep the env's ANSI colours [default: on a terminal; off when piped].",
+        ),
+    ] = None,
 ) -> None:
     """Watch one episode step by step: the map, the active option and the action."""
     from nudge_dsl.reports.episode import episode, frame_text
@@ -182,7 +190,7 @@ def play(
     total, steps = 0.0, 0
     with user_errors():
         for frame in episode(run, seed, explain):
-            typer.echo(frame_text(frame, kind) + "\n")
+            typer.echo(frame_text(frame, kind) + "\n", color=color)
             total, steps = total + frame.reward, steps + 1
             if delay:
                 time.sleep(delay)
@@ -199,7 +207,7 @@ def distill(
     episodes: Annotated[
         int, typer.Option(min=1, metavar="N", help="Evaluation episodes for each measure.")
     ] = 200,
-    checkpoint: CheckpointOption = Checkpoint.best,
+    checkpoint: CheckpointOption = DEFAULT_CHECKPOINT,
     seed: EvalSeed = 10_000,
     threads: Threads = None,
     output_format: FormatOption = OutputFormat.text,
@@ -226,7 +234,7 @@ def plot(
     output: Annotated[
         Path, typer.Option("-o", "--output", metavar="DIR", help="Folder for the PNG files.")
     ] = Path("plots"),
-    checkpoint: CheckpointOption = Checkpoint.best,
+    checkpoint: CheckpointOption = DEFAULT_CHECKPOINT,
     seed: Annotated[int, seed_option("Seed of the world the heatmaps show.")] = 0,
 ) -> None:
     """Learning curves (bands over seeds), option and termination heatmaps, shares, lengths."""

@@ -14,7 +14,7 @@ import os
 import shutil
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import gymnasium as gym
@@ -37,7 +37,7 @@ from .optionppo import OptionPPO, TrainingError, run
 
 CHECKPOINT_FORMAT = 3  # 2: the option hierarchy's state per level; 3: one meta param group
 AGENT_FORMATS = (2, 3)  # formats whose agent weights load as they are (eval, rules, play)
-BEST_WINDOW = 200  # episodes behind the success that picks `best.pt`: one update's few are noise
+EVAL_SEED = 50_000  # the episodes that choose `best.pt`: apart from training's and `nudge eval`'s
 
 
 class SessionError(UserError, RuntimeError):
@@ -52,18 +52,7 @@ class Session:
     trainer: OptionPPO
     env_keywords: dict
     program: TypedProgram
-    best_success: float = -1.0
-    recent: list[tuple[float, float]] = field(default_factory=list)  # (episodes, successes)
-
-    def success_window(self, row: dict) -> float:
-        """Training success over the last BEST_WINDOW episodes; NaN until there are that many."""
-        episodes, success = row.get("episodes", 0), row.get("success", math.nan)
-        if episodes and not math.isnan(success):
-            self.recent.append((episodes, episodes * success))
-        while self.recent and sum(e for e, _ in self.recent[1:]) >= BEST_WINDOW:
-            self.recent.pop(0)
-        total = sum(e for e, _ in self.recent)
-        return sum(s for _, s in self.recent) / total if total >= BEST_WINDOW else math.nan
+    best: tuple[float, float] = (-math.inf, -math.inf)  # (success, return) of `best.pt`
 
     @property
     def checkpoints(self) -> Path:
@@ -209,15 +198,21 @@ def _fill_run_directory(session: Session, rule_file: Path, config: TrainConfig) 
 
 
 def companion_files(program: TypedProgram) -> list[Path]:
-    """The Python files a rule file binds by relative path (valuations, an env class)."""
+    """The files a rule file names by relative path (valuations, an env class, a features
+    function, option checkpoints)."""
     from nudge_dsl.bindings import parse_binding
 
     texts = [d.binding for d in program.program.of_kind(ast.ValuationDecl) if d.binding]
-    texts += [d.name for d in program.program.of_kind(ast.EnvDecl) if d.is_reference]
+    for option in program.program.of_kind(ast.OptionDecl):
+        texts += [k.value for k in option.keywords if k.name == "checkpoint"]
+    for decl in program.program.of_kind(ast.EnvDecl):
+        texts += [decl.name] if decl.is_reference else []
+        texts += [k.value for k in decl.keywords if k.name == "features" and decl.is_gym_id]
     files = []
     for text in texts:
         binding = parse_binding(text, "", None)
-        path = Path(binding.module) if binding and binding.is_file else None
+        is_file = binding and (binding.is_file or text.endswith(".pt"))
+        path = Path(text if text.endswith(".pt") else binding.module) if is_file else None
         if path and not path.is_absolute() and ".." not in path.parts and path not in files:
             files.append(path)
     return files
@@ -269,17 +264,7 @@ def resume(directory: Path, total_steps: int | None = None, threads: int | None 
     session = build(rule_file, config, directory, env_keywords, resuming=True)
     load_checkpoint(session, latest)
     _trim_metrics(directory / "metrics.csv", session.trainer.update)
-    for row in _metric_rows(directory / "metrics.csv"):  # the best-success window goes on
-        session.success_window(row)
     return session
-
-
-def _metric_rows(path: Path) -> list[dict]:
-    """Episodes and success of each logged update, for the best-success window."""
-    return [
-        {"episodes": _number(row, "episodes", path), "success": _number(row, "success", path)}
-        for row in _logged_rows(path)
-    ]
 
 
 def _logged_rows(path: Path, upto: int | None = None) -> list[dict]:
@@ -395,7 +380,8 @@ def checkpoint_state(session: Session) -> dict:
         "progress": {
             "update": trainer.update,
             "steps": trainer.steps,
-            "best": session.best_success,
+            "best": session.best[0],
+            "best_return": session.best[1],
         },
         "rollout": {
             "obs": trainer.obs,
@@ -520,7 +506,8 @@ def _restore_training_state(session: Session, state: dict, agent_only: bool) -> 
     trainer.reward_norm.load_state_dict(state["reward_norm"])
     trainer.update = int(state["progress"]["update"])
     trainer.steps = int(state["progress"]["steps"])
-    session.best_success = float(state["progress"]["best"])
+    progress = state["progress"]
+    session.best = (float(progress["best"]), float(progress.get("best_return", -math.inf)))
     rollout = state["rollout"]
     trainer.obs, trainer.choice = rollout["obs"], rollout["choice"]
     trainer.needs_decision, trainer.resetting = rollout["needs_decision"], rollout["resetting"]
@@ -566,13 +553,12 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
         now = time.monotonic()
         every, seconds = session.config.checkpoint_every, session.config.checkpoint_seconds
         due = session.trainer.update % every == 0 or now - last_saved[0] >= seconds
+        every = session.config.eval_every
+        evaluating = every > 0 and session.trainer.update % every == 0
+        row.update(_choose_best(session) if evaluating else UNEVALUATED)
         _append_metrics(metrics_path, row, writer_state, durable=due)
         if board is not None:
             board.log(row)
-        success = session.success_window(row)
-        if not math.isnan(success) and success > session.best_success:
-            session.best_success = success
-            save_checkpoint(session, "best.pt")
         if due:
             save_checkpoint(session, "latest.pt")
             last_saved[0] = now
@@ -589,11 +575,24 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
         if board is not None:
             board.close()
     save_checkpoint(session, "latest.pt")
-    if not (session.checkpoints / "best.pt").exists():  # too short a run for a full window
-        save_checkpoint(session, "best.pt")
+    if not rows or math.isnan(rows[-1]["eval_success"]):  # the final state competes too
+        _choose_best(session)
     if board is not None:
         board.raise_failure()  # after the checkpoints: a logging failure loses no training
     return rows
+
+
+UNEVALUATED = {"eval_success": math.nan, "eval_return": math.nan}
+
+
+def _choose_best(session: Session) -> dict:
+    """Evaluate on fresh episodes; keep `best.pt` if success, then return, is the highest."""
+    evaluation = evaluate_run(session, session.config.eval_episodes, seed=EVAL_SEED)
+    score = (evaluation.success_rate, evaluation.mean_return)
+    if score > session.best:
+        session.best = score
+        save_checkpoint(session, "best.pt")
+    return {"eval_success": score[0], "eval_return": score[1]}
 
 
 def _append_metrics(path: Path, row: dict, state: dict, durable: bool) -> None:
@@ -623,7 +622,9 @@ def learned_rules(session: Session, min_weight: float | None = None, as_json=Fal
         raise SessionError(
             f"{session.directory}: the meta policy is neural, so there are no rules to print"
         )
-    program = meta.program.program.program
+    from nudge_dsl.bindings import anchor_bindings
+
+    program = anchor_bindings(meta.program.program.program, session.rule_file.parent)
     weights = meta.program.rule_weights.tolist()
     if as_json:
         return learned_json(program, weights, min_weight)
