@@ -14,13 +14,15 @@ import typer
 from nudge_dsl import __version__
 
 from .base import app
+from .env_commands import check_env_command, new
 from .run_commands import distill, evaluate, graph, play, plot, rules
 from .source_commands import check, compile_command, fmt, import_nudge_command, lint
 from .training_commands import pretrain, train
 
 __all__ = ["app", "main"]
 
-COMMANDS = (check, lint, fmt, import_nudge_command, compile_command, train, pretrain)
+COMMANDS = (check, lint, fmt, import_nudge_command, compile_command, check_env_command)
+COMMANDS += (new, train, pretrain)
 COMMANDS += (rules, evaluate, graph, play, distill, plot)  # in the order `--help` lists them
 
 for _command in COMMANDS:

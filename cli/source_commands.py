@@ -22,13 +22,14 @@ from nudge_dsl.diagnostics import render_json, render_text
 from .base import FormatOption, OutputFormat, RuleFile, RuleFiles, command, fail, user_errors
 
 
-def _report(files: list[Path], warnings: bool, output: OutputFormat) -> None:
+def _report(files: list[Path], warnings: bool, output: OutputFormat, meta="logic") -> None:
     from nudge_dsl.checks import check_files
 
-    diagnostics = check_files([str(f) for f in files], warnings=warnings)
+    diagnostics = check_files([str(f) for f in files], warnings=warnings, meta=meta)
     render = render_json if output is OutputFormat.json else render_text
     typer.echo(render(diagnostics, len(files)))
-    raise typer.Exit(1 if diagnostics else 0)
+    failed = diagnostics if warnings else [d for d in diagnostics if d.is_error]
+    raise typer.Exit(1 if failed else 0)
 
 
 @command(example="nudge check rules/meetingroom.pl")
@@ -40,13 +41,25 @@ def check(files: RuleFiles, output: FormatOption = OutputFormat.text) -> None:
     _report(files, warnings=False, output=output)
 
 
+class LintMeta(str, Enum):
+    logic = "logic"
+    neural = "neural"
+
+
 @command(example="nudge lint rules/meetingroom_flat.pl --format json")
-def lint(files: RuleFiles, output: FormatOption = OutputFormat.text) -> None:
+def lint(
+    files: RuleFiles,
+    output: FormatOption = OutputFormat.text,
+    meta: Annotated[
+        LintMeta,
+        typer.Option(help="`neural`: the file is for `train --meta neural`; heads need no rules."),
+    ] = LintMeta.logic,
+) -> None:
     """Report errors and warnings (singletons, duplicates, unused or underived names).
 
     Exit status: 0 when there is nothing to report, 1 otherwise, 2 for a usage error.
     """
-    _report(files, warnings=True, output=output)
+    _report(files, warnings=True, output=output, meta=meta.value)
 
 
 @command(example="nudge fmt --check rules/*.pl")

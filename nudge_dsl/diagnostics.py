@@ -63,6 +63,7 @@ CODES: dict[str, Code] = {
         Code("W205", Severity.WARNING, "constant that looks like a variable"),
         Code("W206", Severity.WARNING, "goal that holds wherever the option is chosen"),
         Code("W207", Severity.WARNING, "goal that can never hold"),
+        Code("W208", Severity.WARNING, "option checkpoint file missing"),
     )
 }
 

@@ -85,15 +85,17 @@ def check_source(
     environments: EnvironmentResolver = find_environment,
     valuations: Mapping[str, Callable] | None = None,
     lints: bool = True,
+    meta: str = "logic",
 ) -> CheckResult:
     """Parse and check a file; syntax and semantic diagnostics together, sorted.
 
     `valuations` supplies functions for valuation predicates by name, in place of their
     bindings (tests and programmatic use); they are arity-checked all the same. With
     `lints=False` the W2xx passes are skipped (most of them; errors are all found).
+    `meta="neural"` lints the file as a neural meta policy's: its heads need no rules.
     """
     parsed = parse(source)
-    checker = Checker(source, parsed.program, environments, parsed.unparsed_names, valuations)
+    checker = Checker(source, parsed.program, environments, parsed.unparsed_names, valuations, meta)
     diagnostics = sort_diagnostics([*parsed.diagnostics, *checker.run(lints)])
     return CheckResult(source, parsed.program, tuple(diagnostics), checker.symbols())
 
@@ -105,10 +107,15 @@ def check_program(
     return checker.run()
 
 
-def check_files(paths: Iterable[str], *, warnings: bool) -> list[Diagnostic]:
+def check_files(paths: Iterable[str], *, warnings: bool, meta: str = "logic") -> list[Diagnostic]:
     """Check each file; with `warnings=False` only errors are kept (`nudge check`)."""
     found: list[Diagnostic] = []
     for path in paths:
-        result = check_source(SourceFile.read(path), lints=warnings)
-        found += [d for d in result.diagnostics if warnings or d.is_error]
+        result = check_source(SourceFile.read(path), lints=warnings, meta=meta)
+        found += [
+            d for d in result.diagnostics if warnings or d.is_error or d.code in SHOWN_BY_CHECK
+        ]
     return found
+
+
+SHOWN_BY_CHECK = frozenset({"W208"})  # warnings `nudge check` prints too: training would fail

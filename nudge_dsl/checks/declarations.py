@@ -255,6 +255,18 @@ class DeclarationChecks(CheckerState):
             self.check_option_keywords(decl)
         self.check_option_cycles()
 
+    def check_checkpoint_exists(self, decl: ast.OptionDecl, keyword: ast.Keyword) -> None:
+        path = self.source.directory / keyword.value
+        if not path.is_file():
+            name = decl.signature.name
+            self.report(
+                keyword.value_span,
+                "W208",
+                f"`{name}`'s checkpoint {keyword.value} does not exist (looked for {path})",
+                f"pretrain it: `nudge pretrain {self.source.name} --option {name}`, "
+                "or fix the path (relative to this file)",
+            )
+
     def check_option_keywords(self, decl: ast.OptionDecl) -> None:
         seen: set[str] = set()
         for keyword in decl.keywords:
@@ -273,6 +285,8 @@ class DeclarationChecks(CheckerState):
             elif problem is not None:
                 message, hint = problem
                 self.report(keyword.value_span, "E116", message, hint)
+            elif keyword.name == "checkpoint":
+                self.check_checkpoint_exists(decl, keyword)
             elif keyword.name in GOAL_KEYWORDS and not decl.goal:
                 self.report(
                     keyword.span,

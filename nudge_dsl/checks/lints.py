@@ -67,6 +67,8 @@ class Lints(CheckerState):
             if info.kind in ("action", "option") and info.name not in heads:
                 if info.kind == "option" and self.option_parent(info.name) is not None:
                     continue
+                if self.meta == "neural":  # a neural meta policy chooses among the heads itself
+                    continue
                 self.report(
                     info.span,
                     "W204",

@@ -60,8 +60,10 @@ class CheckerState:
         environments: EnvironmentResolver,
         unparsed_names: frozenset[str],
         valuations: Mapping[str, Callable] | None = None,
+        meta: str = "logic",
     ) -> None:
         self.source = source
+        self.meta = meta  # "neural": a neural meta policy reads the file; its heads need no rules
         self.program = program
         self.environments = environments
         self.unparsed_names = unparsed_names
