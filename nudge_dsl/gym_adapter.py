@@ -94,7 +94,7 @@ def _lookup(env_id: str, keywords: tuple, base_directory: Path) -> EnvironmentLo
         return EnvironmentLookup(None, problem)
     specs = [KeywordSpec(FEATURES, str, "the features function or wrapper class")]
     specs += [KeywordSpec(ACTIONS, tuple, "the actions' names, in order")]
-    specs += [KeywordSpec(name, object) for name in env_keywords]
+    specs += [KeywordSpec(name, (int, float, bool, str, tuple)) for name in env_keywords]
     return EnvironmentLookup(
         EnvironmentInfo(
             env_id,

@@ -20,8 +20,35 @@ def codes(text: str, environments=None) -> list[str]:
     return [d.code for d in result.diagnostics if d.code != "E108"]
 
 
+NEURAL_ONLY = {"minigrid_doorkey_flat.pl", "minigrid_unlockpickup_flat.pl"}  # no rules: flat PPO
+
+
 def test_shipped_rules_are_clean() -> None:
-    assert check_files([str(p) for p in SHIPPED_RULES], warnings=True) == []
+    logic = [str(p) for p in SHIPPED_RULES if p.name not in NEURAL_ONLY]
+    neural = [str(p) for p in SHIPPED_RULES if p.name in NEURAL_ONLY]
+    assert check_files(logic, warnings=True) == []
+    assert check_files(neural, warnings=True, meta="neural") == []
+
+
+def test_a_flat_baseline_lints_clean_only_as_a_neural_meta_policy() -> None:
+    text = ":- env meetingroom.\n:- type agent = [agent].\n:- action north(agent) = north.\n"
+    assert codes(text) == ["W204"]
+    source = SourceFile("t.pl", text)
+    assert check_source(source, meta="neural").diagnostics == ()
+
+
+def test_a_missing_option_checkpoint_is_a_warning_that_check_shows(tmp_path) -> None:
+    path = tmp_path / "t.pl"
+    path.write_text(
+        ":- env meetingroom.\n:- type agent = [agent].\n"
+        ':- option go(agent) over [north] with checkpoint = "go.pt".\ngo(agent).\n',
+        encoding="utf-8",
+    )
+    (found,) = check_files([str(path)], warnings=False)
+    assert (found.code, found.span.line, found.span.column) == ("W208", 3, 52)
+    assert "nudge pretrain" in found.hint
+    (tmp_path / "go.pt").write_bytes(b"")
+    assert check_files([str(path)], warnings=False) == []
 
 
 def test_derived_predicates_chain_and_infer_types() -> None:
@@ -99,4 +126,4 @@ def test_skipping_the_lints_finds_the_same_errors(path) -> None:
     with_lints = check_source(source)
     without = check_source(source, lints=False)
     assert without.errors == with_lints.errors
-    assert all(d.is_error or d.code == "W205" for d in without.diagnostics)
+    assert all(d.is_error or d.code in ("W205", "W208") for d in without.diagnostics)

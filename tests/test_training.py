@@ -175,15 +175,28 @@ def test_an_environment_named_by_its_class_trains(tmp_path: Path) -> None:
     assert sessions.evaluate_run(run, 20).episodes == 20
 
 
-def test_best_checkpoint_follows_a_window_of_episodes(tmp_path: Path) -> None:
-    run = make(META, tmp_path)
-    window = sessions.BEST_WINDOW
-    assert math.isnan(run.success_window({"episodes": window - 1, "success": 1.0}))
-    assert run.success_window({"episodes": 1, "success": 0.0}) == (window - 1) / window
-    # one lucky update of 3 episodes barely moves it
-    assert run.success_window({"episodes": 3, "success": 1.0}) > (window - 1) / window - 0.01
-    rows = sessions.train(run)  # too short for a window: best is the final state
-    assert len(rows) == 4 and (run.checkpoints / "best.pt").is_file()
+def test_best_is_chosen_by_evaluation_on_fresh_episodes(tmp_path: Path) -> None:
+    run = make(META, tmp_path, eval_every=2, eval_episodes=8)
+    rows = sessions.train(run)
+    evaluated = [r for r in rows if not math.isnan(r["eval_success"])]
+    assert [r["update"] for r in evaluated] == [2, 4]
+    scores = [(r["eval_success"], r["eval_return"]) for r in evaluated]
+    assert run.best == max(scores)  # success first, then return
+    best = torch.load(run.checkpoints / "best.pt", weights_only=True)
+    assert best["progress"]["update"] == evaluated[scores.index(max(scores))]["update"]
+    again = sessions.evaluate_run(sessions.open_run(run.directory), 8, seed=sessions.EVAL_SEED)
+    assert (again.success_rate, again.mean_return) == run.best  # the same episodes, the same agent
+
+
+def test_every_command_reads_the_same_checkpoint_by_default() -> None:
+    import inspect
+
+    from nudge_dsl.cli import run_commands as commands
+
+    for function in (commands.rules, commands.evaluate, commands.graph, commands.play,
+                     commands.distill):  # fmt: skip
+        default = inspect.signature(function).parameters["checkpoint"].default
+        assert default.value == "best", function.__name__
 
 
 def test_tensorboard_gets_the_metrics_when_installed(tmp_path: Path) -> None:

@@ -21,7 +21,7 @@ KINDS = ("key", "door", "ball", "box", "goal")
 SLOTS = {"key": 2, "door": 4, "ball": 2, "box": 2, "goal": 1}  # objects seen per kind
 CARRIED = ("key", "ball", "box")
 FRONT = ("empty", "wall", "door", "key", "ball", "box", "goal", "lava")
-COLOURS = tuple(COLOR_NAMES)  # red, green, blue, purple, yellow, grey
+COLOURS = tuple(COLOR_NAMES)  # MiniGrid's order: blue, green, grey, purple, red, yellow
 
 
 @dataclass(frozen=True)

@@ -262,9 +262,9 @@ class DeclarationChecks(CheckerState):
             self.report(
                 keyword.value_span,
                 "W208",
-                f"`{name}`'s checkpoint {keyword.value} does not exist (looked for {path})",
+                f"`{name}`'s checkpoint {keyword.value} does not exist",
                 f"pretrain it: `nudge pretrain {self.source.name} --option {name}`, "
-                "or fix the path (relative to this file)",
+                f"or fix the path (it is read relative to this file, as {path})",
             )
 
     def check_option_keywords(self, decl: ast.OptionDecl) -> None:

@@ -16,7 +16,7 @@
 :- valuation far(agent) = "golden_valuations.py:far_from_target".
 
 :- option to_target(agent) over [north, east, south, west]
-    with hidden = [16, 16], checkpoint = "pretrained/to_target.pt", frozen = true.
+    with hidden = [16, 16], checkpoint = "../../rules/pretrained/to_target.pt", frozen = true.
 :- option to_elevator(agent) over [north, east, south, west]
     with frozen = [actor, terminator].
 :- option errand(agent) over [to_target, to_elevator, next, prev].
