@@ -12,6 +12,8 @@ from nudge_dsl.cli.app import app
 from nudge_dsl.reports.episode import episode
 from nudge_dsl.training import session as sessions
 
+ROOT = Path(__file__).resolve().parent.parent
+
 
 def test_episode_frames_follow_the_options(trained_run: Path) -> None:
     run = sessions.open_run(trained_run, "latest")
@@ -64,3 +66,37 @@ def test_nudge_distill_reports_agreement(trained_run: Path) -> None:
     text = runner.invoke(app, ["distill", str(trained_run), "--min-weight", "1", "--episodes", "4"])
     assert text.exit_code == 0 and "pruned program: 0 of 4 rules" in text.output
     assert "100.0% with no kept rule firing" in text.output
+
+
+def test_play_keeps_an_envs_ansi_colours_on_a_terminal(tmp_path: Path) -> None:
+    import os
+    import pty
+    import subprocess
+    import sys
+
+    from nudge_dsl.training.config import load
+
+    config = load(None, None, total_steps=512, num_envs=8)
+    run = sessions.create(ROOT / "examples" / "custom_env" / "corridor.pl", config, tmp_path)
+    sessions.train(run)
+    command = [sys.executable, "-m", "nudge_dsl.cli", "play", str(run.directory)]
+    piped = subprocess.run(command, capture_output=True, text=True, check=True)
+    assert "\x1b[" not in piped.stdout and "A" in piped.stdout  # stripped when piped
+    leader, follower = pty.openpty()
+    with subprocess.Popen(command, stdout=follower, stderr=subprocess.DEVNULL) as process:
+        os.close(follower)
+        seen = b""
+        while True:
+            try:
+                chunk = os.read(leader, 4096)
+            except OSError:  # the terminal closes with the process
+                break
+            if not chunk:
+                break
+            seen += chunk
+        process.wait()
+    os.close(leader)
+    assert process.returncode == 0
+    assert b"\x1b[1;32mA\x1b[0m" in seen  # kept on a terminal
+    forced = CliRunner().invoke(app, ["play", str(run.directory), "--color"], color=True)
+    assert "\x1b[1;32mA" in forced.output

@@ -11,6 +11,9 @@ import numpy as np
 from gymnasium import spaces
 
 
+AGENT, GOAL = "\x1b[1;32mA\x1b[0m", "\x1b[33mG\x1b[0m"  # ANSI colours: `nudge play` keeps them
+
+
 class Corridor(gym.Env):
     action_names = ("left", "right")  # the rule file's action heads map to these names
     metadata = {"render_modes": ["ansi"]}  # noqa: RUF012
@@ -40,6 +43,6 @@ class Corridor(gym.Env):
         return np.array([self.goal - self.position, self.position], np.float32)
 
     def render(self):
-        cells = ["G" if i == self.goal else "." for i in range(self.length)]
-        cells[self.position] = "A"
+        cells = [GOAL if i == self.goal else "." for i in range(self.length)]
+        cells[self.position] = AGENT
         return "".join(cells)
