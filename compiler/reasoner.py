@@ -310,6 +310,8 @@ class TensorProgram(nn.Module):
 
     def _nsfr_forward(self, values: torch.Tensor) -> torch.Tensor:
         (layer,) = self.layers
+        if self.nsfr_substitutions.numel() == 0:  # no clauses: nothing is ever derived
+            return values
         gamma = self.gamma
         mixing = torch.softmax(self.nsfr_weights.to(values.dtype), dim=1)  # (m, C)
         substitutions = self.nsfr_substitutions.to(values.dtype)  # S_c per clause

@@ -131,9 +131,10 @@ def tensorize_layer(plan: LayerPlan, ground: list[GroundRule], atoms: AtomTable)
         instance_group_lists.append(columns)
         instance_rules.append(np.full(count, grounded.rule.index, np.int64))
         instance_heads.append(grounded.heads)
-    instance_groups = np.concatenate(instance_group_lists)
+    empty = np.zeros(0, np.int64)  # a program without rules (a flat baseline) has no instances
+    instance_groups = np.concatenate([np.zeros((0, depth), np.int64), *instance_group_lists])
     instance_groups[instance_groups < 0] = groups  # the padding column holds a 1
-    heads = np.concatenate(instance_heads)
+    heads = np.concatenate([empty, *instance_heads])
     head_atoms, slots = np.unique(heads, return_inverse=True)
     return LayerBuffers(
         tuple(r.index for r in plan.rules),
@@ -144,7 +145,7 @@ def tensorize_layer(plan: LayerPlan, ground: list[GroundRule], atoms: AtomTable)
         groups,
         single_row,
         instance_groups,
-        np.concatenate(instance_rules),
+        np.concatenate([empty, *instance_rules]),
         slots.astype(np.int64),
         head_atoms.astype(np.int64),
         uses_negation,

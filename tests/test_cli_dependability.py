@@ -123,7 +123,7 @@ def test_a_damaged_checkpoint_is_one_line(tmp_path: Path, trained_run: Path) -> 
     state["progress"]["steps"] = "abc"
     torch.save(state, latest)
     fails("train", "--resume", run, phrase="latest.pt is damaged")
-    fails("rules", run, phrase="latest.pt is damaged")
+    fails("rules", run, "--checkpoint", "latest", phrase="latest.pt is damaged")
 
 
 def test_metrics_rows_blank_short_or_cut_short(tmp_path: Path, trained_run: Path) -> None:
@@ -381,7 +381,7 @@ def test_every_help_is_plain_and_its_example_paths_exist() -> None:
     status, top = invoke("--help")
     assert status == 0 and "--install-completion" in top
     commands = re.findall(r"^  ([a-z-]+)  ", top.split("Commands:")[1], re.MULTILINE)
-    assert len(commands) == 13
+    assert len(commands) == 15
     for name in commands:
         text = invoke(name, "--help")[1]
         usage = text.splitlines()[0]

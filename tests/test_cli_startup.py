@@ -52,3 +52,8 @@ def heavy_modules(args: list[str]) -> str:
     assert last.startswith("HEAVY:") and " EXIT: " in last, (last, completed.stderr)
     assert last.split("EXIT: ")[1] in ("0", "1"), completed.stdout
     return last.removeprefix("HEAVY: ").split(" EXIT:")[0].strip()
+
+
+def test_checking_a_gym_id_imports_gymnasium_but_not_torch() -> None:
+    """A `gym("...")` env is made once to learn its actions; that needs gymnasium only."""
+    assert heavy_modules(["check", "rules/minigrid_doorkey.pl"]) == "gymnasium"

@@ -298,3 +298,20 @@ def test_nsfr_mode_with_no_substitution_at_all_stays_finite() -> None:
     nsfr = small_program(text, {"e": lambda o, x: o[:, x]}, semantics="nsfr")
     assert nsfr.nsfr_substitutions.tolist() == [0.0]  # 2 constants, 3 distinct variables
     assert torch.isfinite(nsfr(torch.rand(3, 2))).all()
+
+
+@pytest.mark.parametrize("semantics", ["default", "nsfr"])
+def test_a_program_without_rules_compiles_and_reasons(semantics: str) -> None:
+    """A flat baseline (action heads, no rules) is a program too: every head stays low."""
+    from nudge_dsl.compiler import compile_program
+    from nudge_dsl.source import SourceFile
+
+    text = (
+        ":- env keydoor.\n:- type agent = [agent].\n"
+        ":- action north(agent) = north.\n:- action open(agent) = open.\n"
+    )
+    typed = lower(check_source(SourceFile("flat.pl", text)))
+    program = compile_program(typed, semantics=semantics)
+    values = program(torch.zeros(3, 19))
+    heads = [program.atoms.index(action, (0,)) for action in ("north", "open")]
+    assert values.shape[0] == 3 and float(values[:, heads].max()) < 0.02

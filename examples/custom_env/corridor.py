@@ -10,7 +10,6 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-
 AGENT, GOAL = "\x1b[1;32mA\x1b[0m", "\x1b[33mG\x1b[0m"  # ANSI colours: `nudge play` keeps them
 
 

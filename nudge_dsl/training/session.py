@@ -28,6 +28,7 @@ from nudge_dsl.compiler import CompileError, CompileOptions, TypedProgram, lower
 from nudge_dsl.diagnostics import Diagnostic
 from nudge_dsl.environments import SUCCESS
 from nudge_dsl.errors import UserError
+from nudge_dsl.gym_adapter import Adapter
 from nudge_dsl.runtime.agent import Agent, AgentError, describe
 
 from . import config as configuration
@@ -95,8 +96,8 @@ def make_vector_env(program, count: int, keywords: dict):
     made = env_constructor_keywords(info, keywords)
     try:
         if info.gym_id is None and info.factory is not None:  # a class named in the rule file
-            factory = info.factory
-            return gym.vector.SyncVectorEnv([lambda: factory(**made) for _ in range(count)])
+            factory, adapt = info.factory, Adapter(None, False)  # flattened, as gym ids are
+            return gym.vector.SyncVectorEnv([lambda: adapt(factory(**made)) for _ in range(count)])
         if info.gym_id is None:
             raise SessionError(
                 f"{program.source.name}: environment `{info.name}` has no gymnasium id"
@@ -119,9 +120,10 @@ def make_env(program, keywords: dict, render_mode: str | None = None):
     made = env_constructor_keywords(info, keywords)
     if info.gym_id is None and info.factory is not None:
         try:
-            return info.factory(**made, render_mode=render_mode)
+            env = info.factory(**made, render_mode=render_mode)
         except TypeError:  # a class without render modes
-            return info.factory(**made)
+            env = info.factory(**made)
+        return Adapter(None, False)(env)
     env = gym.make(info.gym_id, **made)
     if render_mode in env.metadata.get("render_modes", ()):  # else watched without pictures
         env.close()
