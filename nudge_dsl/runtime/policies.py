@@ -4,7 +4,8 @@ The logic policy's probability of a choice is its head value, summed over the he
 ground atoms, plus a floor ε = τ·ln 2 with τ the soft-or temperature (the value NSFR
 gives every head at initialisation), normalised over the choices:
 p(c) = (v_c + ε) / Σ (v + ε). The floor keeps every choice with a head possible, as
-NUDGE's policy does, even when no rule fires; a choice no head maps to has probability 0 (log-probability −inf).
+NUDGE's policy does, even when no rule fires; a choice no head maps to has probability 0
+(log-probability −inf).
 """
 
 from __future__ import annotations
