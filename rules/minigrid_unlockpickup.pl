@@ -1,5 +1,6 @@
 % ω-NUDGE for MiniGrid's UnlockPickup: the box is behind a locked door. Fetch the key, open
 % the door, put the key down (the agent carries one object at a time), pick up the box.
+% `get_box` may drop too: a key put down in the doorway blocks the way until it is moved.
 
 :- env gym("MiniGrid-UnlockPickup-v0")
     with features = "nudge_dsl.envs.minigrid:ObjectView".
@@ -23,7 +24,7 @@
     until carrying_nothing(agent)
     within 20
     with hidden = [64, 64].
-:- option get_box(agent) over [left, right, forward, pickup]
+:- option get_box(agent) over [left, right, forward, pickup, drop]
     until holding(agent, box)
     within 60
     with hidden = [64, 64].
