@@ -146,3 +146,20 @@ def test_pretrain_runs_an_option_on_a_minigrid_id(tmp_path: Path) -> None:
     )
     assert result.exit_code == 0, result.output
     assert out.is_file() and "pretrained `get_key` on its goal" in result.output
+
+
+def test_every_minigrid_id_encodes_inside_its_observation_space() -> None:
+    from gymnasium.error import DependencyNotInstalled
+
+    ids = [i for i in gym.registry if i.startswith("MiniGrid-")]
+    assert len(ids) > 50
+    for env_id in ids:
+        env = ObjectView(gym.make(env_id))
+        try:
+            obs, _ = env.reset(seed=0)
+        except DependencyNotInstalled:  # MiniGrid's own extras: WFC needs imageio
+            continue
+        env.action_space.seed(0)
+        for _ in range(10):
+            assert env.observation_space.contains(obs), env_id
+            obs, *_ = env.step(env.action_space.sample())
