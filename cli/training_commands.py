@@ -65,8 +65,9 @@ def train(
     """Train the agent a rule file declares with option-PPO; print the learned rules.
 
     A run directory keeps the resolved config, the rule file, metrics.csv and the
-    latest and best checkpoints (every 10 updates and every 30 s); `--resume RUN_DIR`
-    continues from the latest.
+    latest checkpoint (every 10 updates and every 30 s) and the best (by evaluation on
+    fresh episodes every 20 updates); `--resume RUN_DIR` continues from the latest.
+    The rules printed, like every command that reads the run, are the best checkpoint's.
     """
     from nudge_dsl.training import config as configuration
     from nudge_dsl.training import session as sessions
@@ -104,11 +105,18 @@ def train(
             )
         with _progress(run.trainer.steps, planned) as show:
             sessions.train(run, show)
+        best = sessions.open_run(run.directory, "best", run.config.threads)  # what commands read
+        success, returned = run.best
+        typer.echo(
+            f"best checkpoint: {best.trainer.steps:,} steps, success {success:.1%} and return "
+            f"{returned:.3f} over {run.config.eval_episodes} evaluation episodes"
+        )
         if run.config.meta == "logic":
-            typer.echo(sessions.learned_rules(run))
+            typer.echo(sessions.learned_rules(best))
         if eval_episodes:
-            typer.echo(f"evaluation: {sessions.evaluate_run(run, eval_episodes)}")
-            typer.echo(f"evaluation: {sessions.evaluate_run(run, eval_episodes, greedy=True)}")
+            typer.echo(f"evaluation (best): {sessions.evaluate_run(best, eval_episodes)}")
+            greedy = sessions.evaluate_run(best, eval_episodes, greedy=True)
+            typer.echo(f"evaluation (best): {greedy}")
     typer.echo(f"run directory: {run.directory.resolve()}")
 
 
