@@ -80,10 +80,15 @@ def evaluate(
 ) -> torch.Tensor:
     """The (B, K) truth values of one valuation predicate's K groundings."""
     batch = obs.shape[0]
-    if call.names is None:
-        result = call.function(obs, *arguments)
-    else:
-        result = call.function(obs, *arguments, names=call.names)
+    try:
+        if call.names is None:
+            result = call.function(obs, *arguments)
+        else:
+            result = call.function(obs, *arguments, names=call.names)
+    except UserError:
+        raise
+    except Exception as error:  # a user's function failed: say which, where and why
+        raise ValuationError(f"{call.describe()} raised {type(error).__name__}: {error}") from error
     if not isinstance(result, torch.Tensor):
         raise ValuationError(f"{call.describe()} returned {type(result).__name__}, not a tensor")
     if result.dtype == torch.bool:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import enum
 import functools
 import importlib
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,9 +23,15 @@ from gymnasium.wrappers import DtypeObservation, FlattenObservation
 
 from . import bindings
 from .environments import EnvironmentInfo, EnvironmentLookup, KeywordSpec
+from .errors import UserError
 from .suggest import did_you_mean
 
 FEATURES, ACTIONS = "features", "actions"  # keywords nudge reads; the rest go to gymnasium.make
+ACTION_NAME = re.compile(r"[a-z][A-Za-z0-9_]*")
+
+
+class AdapterError(UserError, ValueError):
+    """The env's observations cannot become a flat vector, or its features function failed."""
 
 
 class FeatureObservation(gym.ObservationWrapper):
@@ -49,10 +56,25 @@ class Adapter:
 
     def __call__(self, env: gym.Env) -> gym.Env:
         if self.features is not None:
-            env = self.features(env) if self.is_wrapper else FeatureObservation(env, self.features)
+            name = getattr(self.features, "__qualname__", repr(self.features))
+            try:
+                if self.is_wrapper:
+                    env = self.features(env)
+                else:
+                    env = FeatureObservation(env, self.features)
+            except Exception as error:  # the user's features code
+                raise AdapterError(
+                    f"features `{name}` raised {type(error).__name__}: {error}"
+                ) from error
         space = env.observation_space
         if not (isinstance(space, gym.spaces.Box) and len(space.shape) == 1):
-            env = FlattenObservation(env)
+            try:
+                env = FlattenObservation(env)
+            except NotImplementedError:  # gymnasium cannot flatten it (MiniGrid's MissionSpace)
+                raise AdapterError(
+                    f"gymnasium cannot flatten the observation space {space}; give a "
+                    '`features = "file.py:function"` keyword that makes a vector of it'
+                ) from None
         if env.observation_space.dtype != np.float32:
             env = DtypeObservation(env, np.float32)
         return env
@@ -77,10 +99,25 @@ def _lookup(env_id: str, keywords: tuple, base_directory: Path) -> EnvironmentLo
     if problem is not None:
         return EnvironmentLookup(None, problem)
     env_keywords = {k: v for k, v in given.items() if k not in (FEATURES, ACTIONS)}
+    if "render_mode" in env_keywords:
+        return EnvironmentLookup(None, "`render_mode` is nudge's to set (`play` asks for ansi)")
+    problem = actions_problem(given.get(ACTIONS))
+    if problem is not None:
+        return EnvironmentLookup(None, problem)
     try:
-        env = adapter(gym.make(env_id, **env_keywords))
+        made = gym.make(env_id, **env_keywords)
     except Exception as error:  # the env's own constructor: any error is the keywords' fault
-        return EnvironmentLookup(None, f"gymnasium.make refused {env_keywords}: {error}")
+        detail = str(error) or type(error).__name__
+        return EnvironmentLookup(None, f"gymnasium.make refused {env_keywords}: {detail}")
+    try:
+        env = adapter(made)
+        env.reset(seed=0)  # a features function meets a real observation here, not in training
+    except AdapterError as error:
+        made.close()
+        return EnvironmentLookup(None, str(error))
+    except Exception as error:  # reset itself failed
+        made.close()
+        return EnvironmentLookup(None, f"reset raised {type(error).__name__}: {error}")
     try:
         space = env.action_space
         if not isinstance(space, gym.spaces.Discrete):
@@ -108,6 +145,22 @@ def _lookup(env_id: str, keywords: tuple, base_directory: Path) -> EnvironmentLo
     )
 
 
+def actions_problem(given) -> str | None:
+    if given is None:
+        return None
+    if not isinstance(given, tuple):
+        return "`actions` takes a list of names in the env's order, e.g. `actions = [left, right]`"
+    bad = [
+        str(name) for name in given if not (isinstance(name, str) and ACTION_NAME.fullmatch(name))
+    ]
+    if bad:
+        return f"`actions`: `{bad[0]}` is not a name; action names start with a lowercase letter"
+    repeated = sorted({name for name in given if given.count(name) > 1})
+    if repeated:
+        return f"`actions` names `{repeated[0]}` twice; each action needs a name of its own"
+    return None
+
+
 def _features(text, base_directory: Path) -> tuple[Adapter, object, str | None]:
     if text is None:
         return Adapter(None, False), None, None
@@ -133,6 +186,11 @@ def _registered(env_id: str) -> str | None:
     if name in gym.registry:
         return None
     hint = did_you_mean(name, list(gym.registry))
+    if hint is None and name.startswith("MiniGrid-"):
+        hint = (
+            "MiniGrid ids come with the [minigrid] extra; name its features, "
+            '`features = "nudge_dsl.envs.minigrid:ObjectView"`, which registers them'
+        )
     return f"gymnasium has no environment `{name}`" + (f"; {hint}" if hint else "")
 
 

@@ -40,3 +40,17 @@ def test_a_rule_file_with_errors_is_reported_before_any_env_is_built(tmp_path: P
     result = runner.invoke(app, ["check-env", str(path)])
     assert result.exit_code == 1 and "error[E101]" in result.output
     assert "Traceback" not in result.output
+
+
+def test_an_env_that_cannot_reset_is_reported_not_raised(tmp_path: Path) -> None:
+    corridor = ROOT / "examples" / "custom_env"
+    path = tmp_path / "short.pl"
+    path.write_text(
+        f':- env "{corridor / "corridor.py"}:Corridor" with length = 2.\n'
+        ":- type agent = [agent].\n"
+        ":- action step_left(agent) = left.\n",
+        encoding="utf-8",
+    )
+    result = runner.invoke(app, ["check-env", str(path)])
+    assert result.exit_code == 1 and "Traceback" not in result.output
+    assert "reset or step raised ValueError" in result.output

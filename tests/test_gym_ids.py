@@ -72,6 +72,15 @@ def test_a_gym_id_round_trips_through_the_formatter() -> None:
         (':- env gym("CartPole-v1") with actions = [a, b], success = "often".',
          "`success` is one of"),
         (':- env gyn("CartPole-v1").', "`gyn(...)` names no kind of environment"),
+        (':- env gym("CartPole-v1") with actions = left.', "`actions` takes a list of names"),
+        (':- env gym("CartPole-v1") with actions = [a, a].', "`actions` names `a` twice"),
+        (':- env gym("CartPole-v1") with actions = [1, 2].', "`1` is not a name"),
+        (':- env gym("FrozenLake-v1") with render_mode = "human", actions = [a, b, c, d].',
+         "`render_mode` is nudge's to set"),
+        (':- env gym("minigrid:MiniGrid-Empty-5x5-v0").', "gymnasium cannot flatten the "
+         "observation space"),
+        (':- env gym("CartPole-v1") with features = "nowhere.py:f", actions = [a, b].',
+         "features `nowhere.py:f`"),
     ],
 )  # fmt: skip
 def test_a_bad_gym_id_is_a_located_error(declaration: str, message: str, tmp_path: Path) -> None:
@@ -119,17 +128,18 @@ def test_a_features_function_shapes_the_observation(folder: Path) -> None:
 
 
 def test_the_success_rules() -> None:
-    terminated = np.array([True, True, False, False])
-    truncated = np.array([False, False, True, False])
-    reward = np.array([1.0, 0.0, 1.0, 1.0])
-    assert successes("goal", terminated, truncated, reward, {}).tolist() == [1, 0, 0, 0]
-    assert successes("survival", terminated, truncated, reward, {}).tolist() == [0, 0, 1, 0]
-    info = {"is_success": np.array([False, True, False, False]),
-            "_is_success": np.array([True, True, False, False])}  # fmt: skip
-    assert successes("info", terminated, truncated, reward, info).tolist() == [0, 1, 0, 0]
+    terminated = np.array([True, True, False, False, False])
+    truncated = np.array([False, False, True, False, False])
+    reward = np.array([1.0, 0.0, 1.0, 1.0, 1.0])
+    assert successes("goal", terminated, truncated, reward, {}).tolist() == [1, 0, 0, 0, 0]
+    assert successes("survival", terminated, truncated, reward, {}).tolist() == [0, 0, 1, 0, 0]
+    info = {"is_success": np.array([False, True, False, False, True]),
+            "_is_success": np.array([True, True, False, False, True])}  # fmt: skip
+    # the last row says is_success mid-episode: nothing has ended there yet
+    assert successes("info", terminated, truncated, reward, info).tolist() == [0, 1, 0, 0, 0]
     # auto: what the env reports where it reports it, the goal rule elsewhere
-    assert successes("auto", terminated, truncated, reward, info).tolist() == [0, 1, 0, 0]
-    assert successes("auto", terminated, truncated, reward, {}).tolist() == [1, 0, 0, 0]
+    assert successes("auto", terminated, truncated, reward, info).tolist() == [0, 1, 0, 0, 0]
+    assert successes("auto", terminated, truncated, reward, {}).tolist() == [1, 0, 0, 0, 0]
 
 
 def test_cartpole_trains_and_every_report_reads_the_run(folder: Path) -> None:

@@ -194,9 +194,22 @@ def test_every_command_reads_the_same_checkpoint_by_default() -> None:
     from nudge_dsl.cli import run_commands as commands
 
     for function in (commands.rules, commands.evaluate, commands.graph, commands.play,
-                     commands.distill):  # fmt: skip
+                     commands.distill, commands.plot):  # fmt: skip
         default = inspect.signature(function).parameters["checkpoint"].default
         assert default.value == "best", function.__name__
+
+
+def test_a_resumed_run_knows_the_best_so_far(tmp_path: Path) -> None:
+    """The final evaluation's choice reaches latest.pt, so a resume never lets a worse
+    evaluation replace best.pt."""
+    run = make(META, tmp_path, eval_every=3, eval_episodes=8)  # 4 updates: 3, then the end
+    sessions.train(run)
+    latest = torch.load(run.checkpoints / "latest.pt", weights_only=True)["progress"]
+    best = torch.load(run.checkpoints / "best.pt", weights_only=True)["progress"]
+    assert (latest["best"], latest["best_return"]) == run.best
+    assert (best["best"], best["best_return"]) == run.best
+    resumed = sessions.resume(run.directory, 4096)
+    assert resumed.best == run.best
 
 
 def test_tensorboard_gets_the_metrics_when_installed(tmp_path: Path) -> None:

@@ -48,6 +48,26 @@ def object_name(name: str) -> ObjectName:
     return ObjectName(kind, colour, number)
 
 
+def _objects_at(*positions: int):
+    """Mark a valuation whose arguments at `positions` are objects, so that `nudge check`
+    refuses a constant that names none (`check_constants`, read by the checker)."""
+
+    def check(names) -> str | None:
+        for position in positions:
+            for name in names[position]:
+                try:
+                    object_name(name)
+                except ValueError as error:
+                    return str(error)
+        return None
+
+    def mark(function):
+        function.check_constants = check
+        return function
+
+    return mark
+
+
 def _field(obs: torch.Tensor, names, objects: torch.Tensor, offset: int) -> torch.Tensor:
     """(B, K): a slot field of each grounding's object; 0 where the object is absent."""
     import torch
@@ -69,45 +89,54 @@ def _field(obs: torch.Tensor, names, objects: torch.Tensor, offset: int) -> torc
     return torch.stack(columns, dim=1)
 
 
+@_objects_at(0)
 def present(obs: torch.Tensor, thing: torch.Tensor, *, names) -> torch.Tensor:
     """`present(O)`: O is on the grid (a carried object is not)."""
     return _field(obs, names[0], thing, SLOT.present)
 
 
+@_objects_at(0)
 def door_open(obs: torch.Tensor, door: torch.Tensor, *, names) -> torch.Tensor:
     return _field(obs, names[0], door, SLOT.open)
 
 
+@_objects_at(0)
 def door_locked(obs: torch.Tensor, door: torch.Tensor, *, names) -> torch.Tensor:
     return _field(obs, names[0], door, SLOT.locked)
 
 
+@_objects_at(0)
 def door_closed(obs: torch.Tensor, door: torch.Tensor, *, names) -> torch.Tensor:
     """`door_closed(D)`: D is closed, locked or not."""
     return _field(obs, names[0], door, SLOT.present) - _field(obs, names[0], door, SLOT.open)
 
 
+@_objects_at(1)
 def facing(obs: torch.Tensor, agent: torch.Tensor, thing: torch.Tensor, *, names):
     """`facing(agent, O)`: O is in the cell ahead of the agent."""
     return _field(obs, names[1], thing, SLOT.facing)
 
 
+@_objects_at(1)
 def adjacent(obs: torch.Tensor, agent: torch.Tensor, thing: torch.Tensor, *, names):
     """`adjacent(agent, O)`: O is one step north, east, south or west of the agent."""
     return _field(obs, names[1], thing, SLOT.adjacent)
 
 
+@_objects_at(1)
 def same_room(obs: torch.Tensor, agent: torch.Tensor, thing: torch.Tensor, *, names):
     """`same_room(agent, O)`: the agent reaches O without passing a door (a door counts as
     in the rooms on both of its sides)."""
     return _field(obs, names[1], thing, SLOT.same_room)
 
 
+@_objects_at(1)
 def at(obs: torch.Tensor, agent: torch.Tensor, thing: torch.Tensor, *, names):
     """`at(agent, O)`: the agent stands on O (the goal, an open door)."""
     return _field(obs, names[1], thing, SLOT.at)
 
 
+@_objects_at(1)
 def holding(obs: torch.Tensor, agent: torch.Tensor, thing: torch.Tensor, *, names):
     """`holding(agent, O)`: the agent carries an object of O's kind (and colour, if named)."""
     import torch

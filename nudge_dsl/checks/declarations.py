@@ -33,6 +33,8 @@ class DeclarationChecks(CheckerState):
                 )
                 continue
             self.environment_decl = decl
+            if decl.is_gym_id and self.report_bad_action_names(decl):
+                continue
             if decl.is_reference or decl.is_gym_id:
                 lookup = self.lookup_environment(decl)
                 if lookup.info is None:
@@ -54,6 +56,18 @@ class DeclarationChecks(CheckerState):
                 continue
             self.environment = lookup.info
             self.check_env_keywords(decl, lookup.info)
+
+    def report_bad_action_names(self, decl: ast.EnvDecl) -> bool:
+        from nudge_dsl.gym_adapter import ACTIONS, actions_problem
+
+        for keyword in decl.keywords:
+            problem = (
+                actions_problem(plain_value(keyword.value)) if keyword.name == ACTIONS else None
+            )
+            if problem is not None:
+                self.report(keyword.value_span, "E116", problem)
+                return True
+        return False
 
     def lookup_environment(self, decl: ast.EnvDecl):
         if decl.is_reference:
@@ -315,6 +329,23 @@ class DeclarationChecks(CheckerState):
                     "an option may choose only over lower-level options and actions",
                 )
 
+    def check_constant_names(self, decl: ast.ValuationDecl, function) -> None:
+        """A library that reads constants by name (`*, names`) may refuse names it cannot
+        read, through its function's `check_constants(names)`: E105 at the declaration."""
+        check = getattr(function, "check_constants", None)
+        types = [t.value for t in decl.signature.arg_types]
+        if check is None or not all(t in self.types for t in types):
+            return
+        names = tuple(tuple(c.name for c in self.types[t].constants) for t in types)
+        problem = check(names)
+        if problem is not None:
+            self.report(
+                decl.signature.name_span,
+                "E105",
+                f"valuation `{decl.signature.indicator}` cannot read a constant: {problem}",
+                "rename the constant in its type's list",
+            )
+
     def check_valuations(self) -> None:
         module = self.environment.valuation_module if self.environment else None
         for decl in self.program.of_kind(ast.ValuationDecl):
@@ -344,6 +375,7 @@ class DeclarationChecks(CheckerState):
             problem = bindings.arity_problem(function, decl.signature.arity)
             if problem is None:
                 self.functions[name] = function
+                self.check_constant_names(decl, function)
             else:
                 self.report(
                     span,

@@ -51,7 +51,10 @@ def check_environment(program: TypedProgram, steps: int = 256, seed: int = 0) ->
     info, where = program.environment, program.source.name
     keywords = environment_keywords(program)
     problems, notes = [], []
-    env = make_env(program, keywords)
+    try:
+        env = make_env(program, keywords)
+    except Exception as error:  # the env's own constructor or its wrappers
+        return _broken(info, f"{where}: making the env raised {type(error).__name__}: {error}")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
@@ -59,16 +62,25 @@ def check_environment(program: TypedProgram, steps: int = 256, seed: int = 0) ->
         except Exception as error:  # gymnasium's checker asserts: each is a broken contract
             problems.append(f"{where}: gymnasium's check_env: {error}")
     notes += sorted({f"gymnasium: {_plain(w.message)}" for w in caught})
-    observations = _observations(env, steps, seed)
-    env.close()
+    try:
+        observations = _observations(env, steps, seed)
+    except Exception as error:  # reset or step: the contract broken where training would break
+        return _broken(info, f"{where}: reset or step raised {type(error).__name__}: {error}")
+    finally:
+        env.close()
     problems += _observation_problems(where, env, observations, len(info.actions))
-    vector = make_vector_env(program, 2, keywords)
-    if vector.single_observation_space.shape != env.observation_space.shape:
-        problems.append(
-            f"{where}: the vector env's observations have shape "
-            f"{vector.single_observation_space.shape}, one env's {env.observation_space.shape}"
-        )
-    vector.close()
+    try:
+        vector = make_vector_env(program, 2, keywords)
+    except Exception as error:
+        problems.append(f"{where}: the vector env: {type(error).__name__}: {error}")
+    else:
+        shape = vector.single_observation_space.shape
+        if shape != env.observation_space.shape:
+            problems.append(
+                f"{where}: the vector env's observations have shape {shape}, one env's "
+                f"{env.observation_space.shape}"
+            )
+        vector.close()
     batch = torch.as_tensor(observations)
     rows = tuple(_judge(call, batch) for call in _every_valuation(program))
     return EnvReport(
@@ -80,6 +92,11 @@ def check_environment(program: TypedProgram, steps: int = 256, seed: int = 0) ->
         tuple(notes),
         rows,
     )
+
+
+def _broken(info, problem: str) -> EnvReport:
+    """The report of an env that could not even run: no valuation was called."""
+    return EnvReport(info.name, 0, 0, info.actions, (problem,), (), ())
 
 
 def _observations(env, steps: int, seed: int) -> np.ndarray:

@@ -8,6 +8,10 @@ from .env_check import EnvReport
 
 
 def report_text(report: EnvReport) -> str:
+    if report.observations == 0:  # it could not run: no table to show
+        lines = [f"environment {report.environment}: it did not run, so no valuation was called"]
+        lines += [f"error: {problem}" for problem in report.problems]
+        return "\n".join(lines) + "\n"
     lines = [
         f"environment {report.environment}: {report.observation_size} observation values, "
         f"{len(report.actions)} actions ({', '.join(report.actions)})",

@@ -18,7 +18,7 @@ import torch
 
 from nudge_dsl.environments import GridProbe
 from nudge_dsl.errors import UserError
-from nudge_dsl.training.session import Session
+from nudge_dsl.training.session import Session, env_constructor_keywords
 
 Z_95 = 1.96
 
@@ -274,7 +274,8 @@ def plot_runs(directories: list[Path], out: Path, checkpoint: str = "best", seed
             env = session.program.environment.name
             skipped.append(f"{name}: environment `{env}` has no grid probe, so no heatmaps")
             continue
-        probe = make_probe(session.env_keywords, seed)
+        info = session.program.environment
+        probe = make_probe(env_constructor_keywords(info, session.env_keywords), seed)
         choices, betas = policy_on_grid(session, probe)
         kind = "option" if options else "action"
         written.append(

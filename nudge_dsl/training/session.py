@@ -28,7 +28,7 @@ from nudge_dsl.compiler import CompileError, CompileOptions, TypedProgram, lower
 from nudge_dsl.diagnostics import Diagnostic
 from nudge_dsl.environments import SUCCESS
 from nudge_dsl.errors import UserError
-from nudge_dsl.gym_adapter import Adapter
+from nudge_dsl.gym_adapter import Adapter, AdapterError
 from nudge_dsl.runtime.agent import Agent, AgentError, describe
 
 from . import config as configuration
@@ -86,7 +86,7 @@ def require_environment(program: TypedProgram) -> None:
 
 def env_constructor_keywords(info, keywords: dict) -> dict:
     """The keywords the environment's constructor takes: without those nudge reads itself."""
-    own = {*info.nudge_keywords, SUCCESS.name}
+    own = {*info.nudge_keywords, SUCCESS.name, "render_mode"}  # nudge sets the render mode
     return {name: value for name, value in keywords.items() if name not in own}
 
 
@@ -108,6 +108,8 @@ def make_vector_env(program, count: int, keywords: dict):
             )
         mode = "vector_entry_point" if gym.spec(info.gym_id).vector_entry_point else "sync"
         return gym.make_vec(info.gym_id, num_envs=count, vectorization_mode=mode, **made)
+    except AdapterError as error:
+        raise SessionError(f"{program.source.name}: environment `{info.name}`: {error}") from None
     except (ValueError, TypeError) as error:
         raise SessionError(
             f"{program.source.name}: environment `{info.name}` refused {made}: {error}"
@@ -509,7 +511,8 @@ def _restore_training_state(session: Session, state: dict, agent_only: bool) -> 
     trainer.update = int(state["progress"]["update"])
     trainer.steps = int(state["progress"]["steps"])
     progress = state["progress"]
-    session.best = (float(progress["best"]), float(progress.get("best_return", -math.inf)))
+    if "best_return" in progress:  # older runs chose best.pt by training success: start over
+        session.best = (float(progress["best"]), float(progress["best_return"]))
     rollout = state["rollout"]
     trainer.obs, trainer.choice = rollout["obs"], rollout["choice"]
     trainer.needs_decision, trainer.resetting = rollout["needs_decision"], rollout["resetting"]
@@ -576,9 +579,9 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
     finally:
         if board is not None:
             board.close()
-    save_checkpoint(session, "latest.pt")
     if not rows or math.isnan(rows[-1]["eval_success"]):  # the final state competes too
         _choose_best(session)
+    save_checkpoint(session, "latest.pt")  # after the choice: a resume knows the best so far
     if board is not None:
         board.raise_failure()  # after the checkpoints: a logging failure loses no training
     return rows
@@ -641,4 +644,9 @@ def evaluate_run(session: Session, episodes: int = 200, seed: int = 10_000, gree
 
     env = make_vector_env(session.program, episodes, session.env_keywords)
     rule = session.env_keywords.get(SUCCESS.name, "auto")
-    return evaluate(session.trainer.agent, env, episodes, seed, greedy, success_rule=rule, **hooks)
+    try:
+        return evaluate(
+            session.trainer.agent, env, episodes, seed, greedy, success_rule=rule, **hooks
+        )
+    finally:
+        env.close()

@@ -16,9 +16,10 @@ def successes(rule: str, terminated, truncated, reward, info: dict) -> np.ndarra
     terminated, truncated = np.asarray(terminated, bool), np.asarray(truncated, bool)
     if rule == "survival":
         return truncated & ~terminated
+    ending = terminated | truncated  # `is_success` mid-episode says nothing yet
     goal = terminated & (np.asarray(reward) > 0)
     reported = np.asarray(info.get("_is_success", np.zeros_like(terminated)), bool)
     said = np.asarray(info.get("is_success", np.zeros_like(terminated)), bool) & reported
     if rule == "info":
-        return said
-    return np.where(reported, said, goal) if rule == "auto" else goal
+        return said & ending
+    return np.where(reported, said, goal) & ending if rule == "auto" else goal
