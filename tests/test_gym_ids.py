@@ -114,6 +114,7 @@ def test_a_features_function_shapes_the_observation(folder: Path) -> None:
     text = (
         ':- env gym("FrozenLake-v1")\n'
         '    with features = "feats.py:row_col", is_slippery = false, actions = [w, s, e, n].\n'
+        ":- type agent = [agent].\n:- action east(agent) = e.\n:- action south(agent) = s.\n"
     )
     (folder / "file.pl").write_text(text, encoding="utf-8")
     from nudge_dsl.compiler import lower_file
@@ -125,6 +126,11 @@ def test_a_features_function_shapes_the_observation(folder: Path) -> None:
     assert obs.tolist() == [0.0, 0.0]
     obs, *_ = env.step(2)  # east, not slippery
     assert obs.tolist() == [0.0, 1.0]
+    config = load(None, None, total_steps=512, num_envs=8)
+    run = sessions.create(folder / "file.pl", config, folder / "runs")
+    sessions.train(run)
+    (folder / "feats.py").unlink()  # the run keeps its own copy
+    assert sessions.evaluate_run(sessions.open_run(run.directory), 4).episodes == 4
 
 
 def test_the_success_rules() -> None:

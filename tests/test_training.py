@@ -251,3 +251,10 @@ def test_an_older_checkpoint_still_evaluates_but_does_not_resume(tmp_path: Path)
         assert torch.equal(mine, saved)
     with pytest.raises(sessions.SessionError, match=r"older nudge-dsl .*format 2.*start a new"):
         sessions.resume(run.directory)
+
+
+def test_a_rule_file_with_nothing_to_choose_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "empty.pl"
+    path.write_text(":- env meetingroom.\n", encoding="utf-8")
+    with pytest.raises(sessions.SessionError, match="nothing to choose among"):
+        make(path, tmp_path)

@@ -86,6 +86,11 @@ def describe(program: TypedProgram, meta: str, observation_size: int) -> AgentSp
     decls = program.program
     options = decls.of_kind(ast.OptionDecl)
     actions = decls.of_kind(ast.ActionDecl)
+    if not options and not actions:
+        raise AgentError(
+            f"{program.source.name}: nothing to choose among; declare action heads "
+            "(`:- action north(agent) = north.`) or options"
+        )
     if options and actions:
         raise AgentError(
             f"{program.source.name}: the trainer runs either options or action heads at the "
