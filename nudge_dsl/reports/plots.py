@@ -156,7 +156,7 @@ def plot_learning_curves(runs: list[RunMetrics], path: Path) -> Path:
         _label_steps(axis)
         axis.set_title(title)
         axis.grid(alpha=0.3)
-    axes[0].set_ylim(0, 1)
+    axes[0].set_ylim(-0.02, 1.02)  # a curve at 1.0 stays visible above the frame
     handles, labels = axes[0].get_legend_handles_labels()
     rows = math.ceil(len(labels) / 3)
     figure.legend(handles, labels, loc="lower center", ncol=min(3, len(labels)), fontsize=8)
