@@ -66,7 +66,7 @@ def train(
 
     A run directory keeps the resolved config, the rule file, metrics.csv and the
     latest checkpoint (every 10 updates and every 30 s) and the best (by evaluation on
-    fresh episodes every 20 updates); `--resume RUN_DIR` continues from the latest.
+    fresh episodes, 10 times a run); `--resume RUN_DIR` continues from the latest.
     The rules printed, like every command that reads the run, are the best checkpoint's.
     """
     from nudge_dsl.training import config as configuration

@@ -81,7 +81,7 @@ class TrainConfig:
     meta: str = "logic"  # or "neural": the neural baselines over the same choices
     checkpoint_every: int = 10  # updates
     checkpoint_seconds: float = 30.0  # and at least this often, so a kill loses little
-    eval_every: int = 20  # updates between evaluations that choose `best.pt` (0: at the end)
+    evaluations: int = 10  # spread over the run, plus one at the end, to choose `best.pt`
     eval_episodes: int = 32  # fresh episodes per evaluation
     threads: int = 1  # torch intra-op threads: tiny networks lose to contention with more
 
@@ -109,8 +109,8 @@ class TrainConfig:
             problems.append(f"threads must lie in [1, {MAX_THREADS}] (got {self.threads})")
         if self.checkpoint_every < 1 or not self.checkpoint_seconds > 0:
             problems.append("checkpoint_every must be at least 1 and checkpoint_seconds above 0")
-        if self.eval_every < 0 or self.eval_episodes < 1:
-            problems.append("eval_every must be at least 0 and eval_episodes at least 1")
+        if self.evaluations < 0 or self.eval_episodes < 1:
+            problems.append("evaluations must be at least 0 and eval_episodes at least 1")
         if self.device != "cpu":
             problems.append("device must be `cpu`: training on CUDA is not built yet")
         if problems:
@@ -119,6 +119,11 @@ class TrainConfig:
     @property
     def rollout_length(self) -> int:
         return self.steps_per_update // self.num_envs
+
+    @property
+    def eval_every(self) -> int:
+        """Updates between the evaluations that choose `best.pt`; 0: only at the end."""
+        return max(1, self.updates // self.evaluations) if self.evaluations else 0
 
     @property
     def updates(self) -> int:
