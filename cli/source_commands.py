@@ -164,7 +164,7 @@ def import_nudge_command(
     Then run `nudge lint` on the result: it reports what NUDGE silently ignored.
     """
     from nudge_dsl.environments import find_environment
-    from nudge_dsl.nudge_import import import_nudge
+    from nudge_dsl.nudge_import import RULE_SET_FILES, import_nudge
 
     info = None
     if env is not None:
@@ -172,8 +172,11 @@ def import_nudge_command(
         if info is None:
             raise typer.BadParameter(f"unknown environment `{env}`", param_hint="--env")
     result = import_nudge(directory, info, env, valuations)
+    for note in result.notes:
+        typer.echo(f"note: {note}", err=True)
     if result.diagnostics:
-        typer.echo(render_text(list(result.diagnostics), len(result.diagnostics)), err=True)
+        files = sum((directory / name).is_file() for name in RULE_SET_FILES)
+        typer.echo(render_text(list(result.diagnostics), files), err=True)
     if result.text is None:
         raise typer.Exit(1)
     if output is None:

@@ -63,3 +63,24 @@ def test_walls_read_the_neighbouring_view_cells() -> None:
     assert v.wall_west(obs, AGENT).tolist() == [0, 1]
     assert v.north_free(obs, AGENT).tolist() == [0, 1]
     assert v.west_free(obs, AGENT).tolist() == [1, 0]
+
+
+def test_the_reference_library_names_for_buildings_floors_and_entrances() -> None:
+    """The names the thesis's multi-building rule sets use, with the reference's signs."""
+    obs = batch(
+        observation(target=(2, 0, 0, 0)),  # the target's building is two ahead
+        observation(target=(-1, 0, 0, 0)),
+        observation(target=(0, 0, 0, 0)),
+    )
+    obs[:, LAYOUT.floor] = torch.tensor([0.0, 2.0, 0.0])
+    obs[:, LAYOUT.entrance_delta] = torch.tensor([[0.0, 0.0], [-2.0, 3.0], [1.0, -1.0]])
+    assert v.left_of_target_building(obs, AGENT).tolist() == [1, 0, 0]
+    assert v.right_of_target_building(obs, AGENT).tolist() == [0, 1, 0]
+    assert v.not_in_target_building(obs, AGENT).tolist() == [1, 1, 0]
+    assert v.on_ground_floor(obs, AGENT).tolist() == [1, 0, 1]
+    assert v.not_on_ground_floor(obs, AGENT).tolist() == [0, 1, 0]
+    assert v.at_entrance(obs, AGENT).tolist() == [1, 0, 0]
+    assert v.north_of_entrance(obs, AGENT).tolist() == [0, 1, 0]
+    assert v.south_of_entrance(obs, AGENT).tolist() == [0, 0, 1]
+    assert v.east_of_entrance(obs, AGENT).tolist() == [0, 1, 0]
+    assert v.west_of_entrance(obs, AGENT).tolist() == [0, 0, 1]

@@ -63,6 +63,52 @@ def in_entrance(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
     return _truth((entrance[:, 0] == 0) & (entrance[:, 1] == 0))
 
 
+def not_in_target_building(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    return 1.0 - in_target_building(obs, agent)
+
+
+def left_of_target_building(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    """The target's building comes after this one in the ring (Δbuilding > 0)."""
+    return _truth(_target(obs, _BUILDING) > 0)
+
+
+def right_of_target_building(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    return _truth(_target(obs, _BUILDING) < 0)
+
+
+def on_ground_floor(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    return _truth(obs[:, LAYOUT.floor] == 0)
+
+
+def not_on_ground_floor(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    return 1.0 - on_ground_floor(obs, agent)
+
+
+def at_entrance(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    """The reference's name for `in_entrance`."""
+    return in_entrance(obs, agent)
+
+
+def _entrance(obs: torch.Tensor, axis: int) -> torch.Tensor:
+    return obs[:, LAYOUT.entrance_delta.start + axis]
+
+
+def north_of_entrance(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    return _truth(_entrance(obs, 1) > 0)
+
+
+def south_of_entrance(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    return _truth(_entrance(obs, 1) < 0)
+
+
+def east_of_entrance(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    return _truth(_entrance(obs, 0) < 0)
+
+
+def west_of_entrance(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    return _truth(_entrance(obs, 0) > 0)
+
+
 def north_of_target(obs: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
     return _truth(_target(obs, _Y) > 0)
 

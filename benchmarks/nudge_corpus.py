@@ -1,0 +1,108 @@
+"""Every NUDGE rule set within reach through `import-nudge`, `check` and `compile`.
+
+    python benchmarks/nudge_corpus.py [DIR ...]
+
+With no DIR: the rule-set shapes in tests/golden/nudge/ and examples/nudge_rulesets/. A DIR
+may also be a NUDGE checkout's `in/envs/`: every folder holding a `clauses.txt` is a rule
+set. A rule set whose folder names an installed environment (`meetingroom`) is imported
+for it; the others are imported without one, which `import-nudge` refuses with its reason,
+and then once more against stand-ins (the actions named in its heads, valuations that
+return 0), to show whether the rest of the file checks and compiles. Prints one line per
+rule set and a count.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import torch
+
+from nudge_dsl.checks import check_source
+from nudge_dsl.compiler import compile_program, lower
+from nudge_dsl.environments import (
+    EnvironmentInfo,
+    EnvironmentLookup,
+    find_environment,
+    known_environments,
+)
+from nudge_dsl.nudge_import import import_nudge
+from nudge_dsl.source import SourceFile
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def rule_sets(directories: list[Path]) -> list[Path]:
+    found = []
+    for directory in directories:
+        found += sorted(p.parent for p in directory.rglob("clauses.txt"))
+    return found
+
+
+def environment_for(rule_set: Path) -> EnvironmentInfo | None:
+    names = [n for n in known_environments() if n in str(rule_set.relative_to(rule_set.anchor))]
+    return find_environment(names[0]).info if names else None
+
+
+def stand_in(rule_set: Path) -> EnvironmentInfo:
+    """An environment whose actions are the heads' first words: NUDGE's substring rule."""
+    heads = [line.split(":")[0] for line in (rule_set / "preds.txt").read_text().split()]
+    actions = tuple(dict.fromkeys(h.split("_")[0] for h in heads if not h.startswith("opt")))
+    return EnvironmentInfo(rule_set.name, actions or ("noop",))
+
+
+def zeros(obs, *arguments):
+    return torch.zeros(obs.shape[0], len(arguments[0]) if arguments else 1)
+
+
+def run_one(rule_set: Path) -> tuple[str, bool]:
+    info = environment_for(rule_set)
+    refused = ""
+    if info is None:
+        plain = import_nudge(rule_set)
+        refused = plain.diagnostics[0].message if plain.diagnostics else ""
+        info = stand_in(rule_set)
+    result = import_nudge(rule_set, info)
+    if result.text is None:
+        return f"not imported: {result.diagnostics[0].message}", False
+    valuations = None
+    if refused:
+        names = [
+            line.split()[2].split("(")[0].rstrip(".")
+            for line in result.text.splitlines()
+            if line.startswith(":- valuation")
+        ]
+        valuations = dict.fromkeys(names, zeros)
+    checked = check_source(
+        SourceFile(str(rule_set / "imported.pl"), result.text),
+        environments=lambda name: EnvironmentLookup(info),
+        valuations=valuations,
+    )
+    if checked.errors:
+        first = checked.errors[0]
+        return f"check: {len(checked.errors)} errors, first {first.code} {first.message}", False
+    start = time.perf_counter()
+    program = compile_program(lower(checked))
+    milliseconds = (time.perf_counter() - start) * 1000
+    where = "against stand-ins (no installed env for it)" if refused else f"for `{info.name}`"
+    notes = f", {len(result.notes)} notes" if result.notes else ""
+    return f"compiles {where}: {program.atoms.size} atoms in {milliseconds:.1f} ms{notes}", True
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("directories", nargs="*", type=Path)
+    args = parser.parse_args()
+    directories = args.directories or [ROOT / "tests" / "golden" / "nudge", ROOT / "examples"]
+    found = rule_sets(directories)
+    compiled = 0
+    for rule_set in found:
+        line, ok = run_one(rule_set)
+        compiled += ok
+        print(f"{rule_set.relative_to(rule_set.parent.parent)}: {line}")
+    print(f"{compiled} of {len(found)} rule sets compile")
+
+
+if __name__ == "__main__":
+    main()
