@@ -21,8 +21,13 @@ class BodyAtom:
     value: float  # of the atom itself, before negation
     negated: bool = False
 
+    @property
+    def literal_value(self) -> float:
+        """What the rule multiplies: the atom's value, or 1 − it under `not`."""
+        return 1.0 - self.value if self.negated else self.value
+
     def __str__(self) -> str:
-        return f"{'not ' if self.negated else ''}{self.atom} {self.value:.2f}"
+        return f"{'not ' if self.negated else ''}{self.atom} {self.literal_value:.2f}"
 
 
 @dataclass(frozen=True)

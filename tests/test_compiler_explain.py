@@ -120,3 +120,22 @@ def test_firing_weights_take_the_strongest_firing_rule() -> None:
     heads = [program.atoms.atoms_of(h)[0] for h in ("to_target", "to_elevator", "switch_floor")]
     scores = firing_weights(program, values, kept, heads)
     torch.testing.assert_close(scores, torch.tensor([[0.0, 0.3, 0.0]]))  # switch_floor pruned
+
+
+def test_shown_literal_values_multiply_to_the_derivation() -> None:
+    """Each body literal shows what the rule multiplies: under `not`, 1 − the atom's value."""
+    program = compile_file(str(ROOT / "rules" / "keydoor.pl"))
+    obs = torch.zeros(2, 19)
+    obs[1, 8] = 1.0  # has the key
+    values = program(obs)
+    atoms = [a for head in ("get_key", "open_door") for a in program.atoms.atoms_of(head)]
+    negated = 0
+    for b in range(2):
+        for explanation in explain(program, values[b], atoms):
+            for d in explanation.derivations:
+                product = math.prod(body.literal_value for body in d.body)
+                assert d.value == pytest.approx(d.weight * product, abs=1e-6)
+                negated += sum(body.negated for body in d.body)
+                for body in d.body:
+                    assert str(body).endswith(f"{body.literal_value:.2f}")
+    assert negated > 0
