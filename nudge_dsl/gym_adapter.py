@@ -28,6 +28,7 @@ from .suggest import did_you_mean
 
 FEATURES, ACTIONS = "features", "actions"  # keywords nudge reads; the rest go to gymnasium.make
 ACTION_NAME = re.compile(r"[a-z][A-Za-z0-9_]*")
+EXTRAS_PREFIX = "nudge_dsl.envs."  # features shipped with an optional extra (minigrid)
 
 
 class AdapterError(UserError, ValueError):
@@ -170,6 +171,9 @@ def _features(text, base_directory: Path) -> tuple[Adapter, object, str | None]:
     resolution = bindings.resolve(binding, base_directory, what="features function")
     if resolution.function is None:
         hint = f"; {resolution.hint}" if resolution.hint else ""
+        if binding.module.startswith(EXTRAS_PREFIX) and "no module named" in resolution.problem:
+            extra = binding.module.removeprefix(EXTRAS_PREFIX).split(".")[0]
+            hint = f"; it is the [{extra}] extra: `pip install 'nudge-dsl[{extra}]'`"
         return Adapter(None, False), None, f"features `{text}`: {resolution.problem}{hint}"
     found = resolution.function
     is_wrapper = isinstance(found, type) and issubclass(found, gym.Wrapper)

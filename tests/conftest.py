@@ -1,11 +1,29 @@
 from __future__ import annotations
 
+import importlib.util
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-SHIPPED_RULES = sorted((ROOT / "rules").glob("*.pl"))
+HAS_MINIGRID = importlib.util.find_spec("minigrid") is not None
+MINIGRID_SKIP = pytest.mark.skipif(
+    not HAS_MINIGRID, reason="MiniGrid is the [minigrid] extra: pip install -e '.[minigrid]'"
+)
+
+
+def needs_minigrid(path: Path) -> bool:
+    return path.name.startswith("minigrid")
+
+
+def with_extras(paths: list[Path]) -> list:
+    """Paths as test parameters; a MiniGrid rule file skips, saying why, without the extra."""
+    return [pytest.param(p, marks=[MINIGRID_SKIP] if needs_minigrid(p) else [], id=p.name)
+            for p in paths]  # fmt: skip
+
+
+ALL_SHIPPED_RULES = sorted((ROOT / "rules").glob("*.pl"))
+SHIPPED_RULES = [p for p in ALL_SHIPPED_RULES if HAS_MINIGRID or not needs_minigrid(p)]
 GOLDEN_RULES = sorted((ROOT / "tests" / "golden").glob("*.pl"))
 
 

@@ -8,6 +8,8 @@ from pathlib import Path
 
 import pytest
 
+from conftest import MINIGRID_SKIP
+
 ROOT = Path(__file__).resolve().parent.parent
 PROBE = """
 import sys
@@ -54,6 +56,7 @@ def heavy_modules(args: list[str]) -> str:
     return last.removeprefix("HEAVY: ").split(" EXIT:")[0].strip()
 
 
+@MINIGRID_SKIP
 def test_checking_a_gym_id_imports_gymnasium_but_not_torch() -> None:
     """A `gym("...")` env is made once to learn its actions; that needs gymnasium only."""
     assert heavy_modules(["check", "rules/minigrid_doorkey.pl"]) == "gymnasium"

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 import torch
 
-from conftest import SHIPPED_RULES
+from conftest import ALL_SHIPPED_RULES, with_extras
 from nudge_dsl.compiler import compile_file, estimate, lower_file
 from nudge_dsl.compiler.cost import render
 
@@ -39,7 +39,7 @@ def snapshot(path: Path, semantics: str) -> dict:
 
 
 @pytest.mark.parametrize("semantics", ["default", "nsfr"])
-@pytest.mark.parametrize("path", SHIPPED_RULES, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", with_extras(ALL_SHIPPED_RULES))
 def test_compiled_buffers_match_the_snapshot(path: Path, semantics: str) -> None:
     golden = GOLDEN / f"{path.stem}.{semantics}.json"
     actual = snapshot(path, semantics)
@@ -48,7 +48,7 @@ def test_compiled_buffers_match_the_snapshot(path: Path, semantics: str) -> None
     assert actual == json.loads(golden.read_text())
 
 
-@pytest.mark.parametrize("path", SHIPPED_RULES, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", with_extras(ALL_SHIPPED_RULES))
 def test_cost_report_matches_the_snapshot(path: Path) -> None:
     golden = GOLDEN / f"{path.stem}.cost.txt"
     rendered = render(estimate(lower_file(str(path))), 1024) + "\n"

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from conftest import with_extras
 from nudge_dsl.cli.app import app
 from nudge_dsl.compiler import lower_file
 from nudge_dsl.reports.env_check import check_environment
@@ -17,10 +18,11 @@ GOLDEN = ROOT / "tests" / "golden" / "check_env"
 SHIPPED = sorted((ROOT / "rules").glob("*.pl")) + sorted(
     (ROOT / "examples" / "custom_env").glob("*.pl")
 )
+SHIPPED_PARAMS = with_extras(SHIPPED)
 runner = CliRunner()
 
 
-@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", SHIPPED_PARAMS)
 def test_every_shipped_rule_file_keeps_the_contract(path: Path) -> None:
     report = check_environment(lower_file(str(path)), steps=64)
     assert report.ok, [r.problem for r in report.valuations if r.problem] + list(report.problems)

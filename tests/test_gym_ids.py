@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from conftest import MINIGRID_SKIP
 from nudge_dsl.checks import check_source
 from nudge_dsl.cli.app import app
 from nudge_dsl.formatter import format_text
@@ -77,8 +78,8 @@ def test_a_gym_id_round_trips_through_the_formatter() -> None:
         (':- env gym("CartPole-v1") with actions = [1, 2].', "`1` is not a name"),
         (':- env gym("FrozenLake-v1") with render_mode = "human", actions = [a, b, c, d].',
          "`render_mode` is nudge's to set"),
-        (':- env gym("minigrid:MiniGrid-Empty-5x5-v0").', "gymnasium cannot flatten the "
-         "observation space"),
+        pytest.param(':- env gym("minigrid:MiniGrid-Empty-5x5-v0").', "gymnasium cannot "
+                     "flatten the observation space", marks=MINIGRID_SKIP),
         (':- env gym("CartPole-v1") with features = "nowhere.py:f", actions = [a, b].',
          "features `nowhere.py:f`"),
     ],
