@@ -40,6 +40,9 @@ def test_curve_bands_are_mean_and_95_interval_over_seeds() -> None:
 
 def test_smoothing_ignores_updates_without_episodes() -> None:
     np.testing.assert_allclose(plots.smooth(np.array([1.0, np.nan, 3.0]), 2), [1.0, 1.0, 3.0])
+    # a stretch with no finished episode keeps the last mean; before any, there is none
+    values = np.array([np.nan, 0.0, np.nan, np.nan, np.nan, 1.0])
+    np.testing.assert_allclose(plots.smooth(values, 2), [np.nan, 0.0, 0.0, 0.0, 0.0, 1.0])
 
 
 def test_meetingroom_probe_puts_the_agent_on_every_free_cell() -> None:

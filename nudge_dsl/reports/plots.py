@@ -72,12 +72,13 @@ def read_metrics(directory: Path, label: str) -> RunMetrics:
 
 
 def smooth(values: np.ndarray, window: int) -> np.ndarray:
-    """Trailing mean over `window` points, ignoring NaN (updates with no finished episode)."""
+    """Trailing mean over `window` points, ignoring NaN (updates with no finished episode);
+    a window with no finished episode keeps the last mean, so long episodes leave no gaps."""
     out = np.empty_like(values)
     for i in range(len(values)):
         chunk = values[max(0, i - window + 1) : i + 1]
         chunk = chunk[~np.isnan(chunk)]
-        out[i] = chunk.mean() if len(chunk) else np.nan
+        out[i] = chunk.mean() if len(chunk) else (out[i - 1] if i else np.nan)
     return out
 
 
