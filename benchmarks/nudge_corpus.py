@@ -41,15 +41,18 @@ def rule_sets(directories: list[Path]) -> list[Path]:
 
 
 def environment_for(rule_set: Path) -> EnvironmentInfo | None:
-    names = [n for n in known_environments() if n in str(rule_set.relative_to(rule_set.anchor))]
+    """The installed environment a folder of the path is named after (`meetingroom`)."""
+    parts = set(rule_set.parts)
+    names = [n for n in known_environments() if n in parts or f"{n}_flat" in parts]
     return find_environment(names[0]).info if names else None
 
 
 def stand_in(rule_set: Path) -> EnvironmentInfo:
     """An environment whose actions are the heads' first words: NUDGE's substring rule."""
-    heads = [line.split(":")[0] for line in (rule_set / "preds.txt").read_text().split()]
+    text = SourceFile.read(rule_set / "preds.txt").text
+    heads = [line.split(":")[0] for line in text.split()]
     actions = tuple(dict.fromkeys(h.split("_")[0] for h in heads if not h.startswith("opt")))
-    return EnvironmentInfo(rule_set.name, actions or ("noop",))
+    return EnvironmentInfo("stand_in", actions or ("noop",))
 
 
 def zeros(obs, *arguments):
@@ -58,16 +61,17 @@ def zeros(obs, *arguments):
 
 def run_one(rule_set: Path) -> tuple[str, bool]:
     info = environment_for(rule_set)
-    refused = ""
-    if info is None:
+    stand_ins = info is None
+    if stand_ins:
         plain = import_nudge(rule_set)
-        refused = plain.diagnostics[0].message if plain.diagnostics else ""
+        if plain.text is None and not (rule_set / "preds.txt").is_file():
+            return f"not imported: {plain.diagnostics[0].message}", False
         info = stand_in(rule_set)
     result = import_nudge(rule_set, info)
     if result.text is None:
         return f"not imported: {result.diagnostics[0].message}", False
     valuations = None
-    if refused:
+    if stand_ins:
         names = [
             line.split()[2].split("(")[0].rstrip(".")
             for line in result.text.splitlines()
@@ -85,7 +89,7 @@ def run_one(rule_set: Path) -> tuple[str, bool]:
     start = time.perf_counter()
     program = compile_program(lower(checked))
     milliseconds = (time.perf_counter() - start) * 1000
-    where = "against stand-ins (no installed env for it)" if refused else f"for `{info.name}`"
+    where = "against stand-ins (no installed env for it)" if stand_ins else f"for `{info.name}`"
     notes = f", {len(result.notes)} notes" if result.notes else ""
     return f"compiles {where}: {program.atoms.size} atoms in {milliseconds:.1f} ms{notes}", True
 

@@ -15,6 +15,7 @@ from pathlib import Path
 from .diagnostics import Diagnostic
 from .environments import EnvironmentInfo
 from .formatter import format_text
+from .parser import parse_text
 from .source import SourceFile
 
 RULE_SET_FILES = ("consts.txt", "preds.txt", "neural_preds.txt", "clauses.txt", "bk.txt")
@@ -62,7 +63,8 @@ def import_nudge(
     types = reader.constants()
     heads = reader.signatures("preds.txt")
     valuations = reader.signatures("neural_preds.txt")
-    renamed = _reserved_renames(types, heads, valuations)
+    clause_words = reader.words("clauses.txt") | reader.words("bk.txt")
+    renamed = _reserved_renames(types, heads, valuations, clause_words)
     notes = [
         f"renamed `{old}` to `{new}` (a reserved word of the rule language)"
         for old, new in renamed.items()
@@ -90,6 +92,8 @@ def import_nudge(
             "give the environment the rule set is for, e.g. `--env meetingroom`",
         )
     library = environment.valuation_module if environment else None
+    library_functions = _library_functions(library) if valuation_module is None else None
+    notes += _unmapped_valuations(valuations, library_functions, library, name, rename)
     lines = [f"% Imported from the NUDGE rule set {directory.name}/."]
     lines += [f"% import-nudge: {note}" for note in notes]
     lines.append("")
@@ -98,28 +102,35 @@ def import_nudge(
     lines += [f":- type {name} = [{', '.join(consts)}]." for name, consts in types.items()]
     lines.append("")
     for valuation in valuations:
-        new_name = rename(valuation.name)
-        module = valuation_module or (library if new_name != valuation.name else None)
-        function = f":{valuation.name}" if module and new_name != valuation.name else ""
+        renamed_here = rename(valuation.name) != valuation.name
+        in_library = library_functions is not None and valuation.name in library_functions
+        module = valuation_module or (library if renamed_here and in_library else None)
+        function = f":{valuation.name}" if module and renamed_here else ""
         binding = f' = "{module}{function}"' if module else ""
         lines.append(f":- valuation {_signature(_renamed_signature(valuation, rename))}{binding}.")
-    notes += _unmapped_valuations(valuations, valuation_module, library, name)
     lines.append("")
     actions = environment.actions if environment else ()
     lines += [reader.head_declaration(head, actions) for head in heads]
     lines += ["", *clauses]
     if facts:
         lines += ["", "% Background facts (bk.txt).", *facts]
-    text = format_text("\n".join(lines) + "\n")
-    if text is None:  # a clause that is not valid syntax: keep the text for the checker
-        text = "\n".join(lines) + "\n"
+    raw = "\n".join(lines) + "\n"
+    text = format_text(raw)
+    if text is None:  # a clause that is not valid syntax: say which, keep the text to edit
+        text = raw
+        first = parse_text(raw).diagnostics[0]
+        reader.report_at_directory(
+            f"the imported file does not parse: line {first.span.line}: {first.message}",
+            "fix that clause in clauses.txt (or the written file), then `nudge check` it",
+            "clauses.txt",
+        )
     return ImportResult(text, tuple(reader.diagnostics), tuple(notes))
 
 
-def _reserved_renames(types, heads, valuations) -> dict[str, str]:
+def _reserved_renames(types, heads, valuations, clause_words: set[str]) -> dict[str, str]:
     """Reserved words used as names (NUDGE's `type` predicate and type), each given the
-    same new name everywhere: the word and `_`, or more `_` if that is taken."""
-    words = {*types, *(c for consts in types.values() for c in consts)}
+    same new name everywhere: the word and `_`, or more `_` if any file uses that name."""
+    words = {*types, *(c for consts in types.values() for c in consts), *clause_words}
     words |= {s.name for s in [*heads, *valuations]} | {
         t for s in [*heads, *valuations] for t in s.types
     }
@@ -147,22 +158,34 @@ def _renamed_signature(signature: NudgeSignature, rename) -> NudgeSignature:
     )
 
 
-def _unmapped_valuations(valuations, valuation_module, library, env_name) -> list[str]:
-    """The valuations the environment's library has no function for (bound nowhere else)."""
-    if valuation_module is not None or library is None:
-        return []
+def _library_functions(library: str | None) -> set[str] | None:
+    """The function names of the environment's valuation library; None without one."""
+    if library is None:
+        return None
     import importlib
 
     try:
         module = importlib.import_module(library)
     except ImportError:
-        return [f"cannot import `{library}` to map the valuations onto it"]
-    missing = [v.name for v in valuations if not callable(getattr(module, v.name, None))]
-    return [
-        f"`{name}` has no function in {env_name}'s valuation library; bind it with "
-        f'`= "file.py"` or pass `--valuations MODULE`'
-        for name in missing
-    ]
+        return None
+    return {name for name, value in vars(module).items() if callable(value)}
+
+
+def _unmapped_valuations(valuations, functions, library, env_name, rename) -> list[str]:
+    """The valuations the environment's library has no function for (bound nowhere else)."""
+    if library is None or functions is None:
+        return [] if library is None else [f"cannot import `{library}` to map the valuations"]
+    notes = []
+    for valuation in valuations:
+        if valuation.name in functions:
+            continue
+        new = rename(valuation.name)
+        where = f'`= "file.py:{valuation.name}"`' if new != valuation.name else '`= "file.py"`'
+        notes.append(
+            f"`{new}` has no function in {env_name}'s valuation library; bind it with {where} "
+            "or pass `--valuations MODULE`"
+        )
+    return notes
 
 
 def _signature(signature: NudgeSignature) -> str:
@@ -185,9 +208,22 @@ class _RuleSetReader:
         ]
         return source, numbered
 
-    def report_at_directory(self, message: str, hint: str) -> None:
-        source = SourceFile(str(self.directory / "preds.txt"), "")
-        self.diagnostics.append(Diagnostic(source, source.span_at(0, 0), "E006", message, hint))
+    def words(self, name: str) -> set[str]:
+        """Every lowercase word of a file (names, constants), for renaming reserved words."""
+        if not (self.directory / name).is_file():
+            return set()
+        _, lines = self.lines(name)
+        return {word for _, line in lines for word in _WORD.findall(line)}
+
+    def report_at_directory(self, message: str, hint: str, name: str = "preds.txt") -> None:
+        path = self.directory / name
+        source = SourceFile.read(path) if path.is_file() else SourceFile(str(path), "")
+        span = (
+            source.span_at(0, len(source.line_text(1)) or 1)
+            if source.text
+            else source.span_at(0, 0)
+        )
+        self.diagnostics.append(Diagnostic(source, span, "E006", message, hint))
 
     def report(self, source: SourceFile, line: int, message: str, hint: str) -> None:
         offset = sum(len(text) + 1 for text in source.text.split("\n")[: line - 1])
@@ -281,23 +317,48 @@ def _convert_clause(
         return f"{head.strip()} :- {body}." if body else f"{head.strip()}."
     predicate = match.group(1)
     arguments = [a.strip() for a in match.group(2).split(",")]
+    argument_types = head_types[predicate]
+    if len(arguments) != len(argument_types):  # the checker reports the arity (E102)
+        return f"{head.strip()} :- {body}." if body else f"{head.strip()}."
     bound = set(_VARIABLE.findall(body))
+    constants_of = {}  # each free head variable: the one-constant choices of its positions
+    for argument, type_name in zip(arguments, argument_types, strict=True):
+        if _VARIABLE.fullmatch(argument) and argument not in bound:
+            constants = types.get(type_name)
+            choice = constants[0] if constants is not None and len(constants) == 1 else None
+            constants_of.setdefault(argument, []).append((type_name, choice))
     grounded = []
-    for argument, type_name in zip(arguments, head_types[predicate], strict=False):
-        free = _VARIABLE.fullmatch(argument) is not None and argument not in bound
-        constants = types.get(type_name, [])
-        if free and len(constants) == 1:
-            if body:
-                notes.append(
-                    f"grounded `{argument}` to `{constants[0]}` in `{line}`: no body literal "
-                    f"binds it and `{type_name}` has one constant"
-                )
-            argument = constants[0]
-        elif free and body:
+    for argument in arguments:
+        choices = constants_of.get(argument)
+        if choices is None:
+            grounded.append(argument)
+            continue
+        picks = {choice for _, choice in choices}
+        if len(picks) == 1 and None not in picks:
+            grounded.append(picks.pop())
+        else:
+            grounded.append(argument)
+    for variable, choices in constants_of.items():
+        picks = {choice for _, choice in choices}
+        type_name = choices[0][0]
+        if len(picks) == 1 and None not in picks:
+            constant = next(iter(picks))
+            why = "no body literal binds it" if body else "a fact"
             notes.append(
-                f"could not ground `{argument}` in `{line}`: `{type_name}` has "
-                f"{len(constants)} constants (E104 follows)"
+                f"grounded `{variable}` to `{constant}` in `{line}`: {why}, and `{type_name}` "
+                "has one constant"
             )
-        grounded.append(argument)
+        elif len(choices) > 1:
+            notes.append(
+                f"left `{variable}` in `{line}`: it stands at several head positions whose "
+                "types do not share one constant"
+            )
+        elif type_name not in types:
+            notes.append(f"left `{variable}` in `{line}`: type `{type_name}` is not declared")
+        else:
+            notes.append(
+                f"could not ground `{variable}` in `{line}`: `{type_name}` has "
+                f"{len(types[type_name])} constants (E104 follows)"
+            )
     new_head = f"{predicate}({', '.join(grounded)})"
     return f"{new_head} :- {body}." if body else f"{new_head}."

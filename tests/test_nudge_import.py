@@ -27,9 +27,9 @@ def test_typo_rule_set_reports_dead_clause_and_digit_token(tmp_path: Path) -> No
     assert "north(img)." in text  # `north(X):-.` grounded with the only `image` constant
     assert ":- option opt0_to_target(image) over [north, east, south, west, next, prev]." in text
     assert diagnostics == [
-        "16:7: error[E103]: `X` is an `image` as argument 1 of `north` but a `local_view` as "
+        "17:7: error[E103]: `X` is an `image` as argument 1 of `north` but a `local_view` as "
         "argument 1 of `north_free`, so the rule can never fire",
-        "18:55: error[E105]: unknown constant `01`",
+        "19:55: error[E105]: unknown constant `01`",
     ]
 
 

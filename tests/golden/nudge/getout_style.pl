@@ -1,6 +1,6 @@
 % Imported from the NUDGE rule set getout_style/.
 % import-nudge: renamed `type` to `type_` (a reserved word of the rule language)
-% import-nudge: grounded `X` to `img` in `jump(X):-type_(O1,agent),type_(O2,enemy),close_by(O1,O2).`: no body literal binds it and `image` has one constant
+% import-nudge: grounded `X` to `img` in `jump(X):-type_(O1,agent),type_(O2,enemy),close_by(O1,O2).`: no body literal binds it, and `image` has one constant
 
 :- env getout_style.
 

@@ -1,8 +1,8 @@
 % Imported from the NUDGE rule set kangaroo_style/.
-% import-nudge: grounded `X` to `img` in `up_ladder(X):-on_ladder(P,L),on_pl_player(P,PL),on_pl_ladder(L,PL).`: no body literal binds it and `image` has one constant
-% import-nudge: grounded `X` to `img` in `right_ladder(X):-left_of_ladder(P,L),on_pl_player(P,PL),on_pl_ladder(L,PL).`: no body literal binds it and `image` has one constant
-% import-nudge: grounded `X` to `img` in `left_ladder(X):-right_of_ladder(P,L),on_pl_player(P,PL),on_pl_ladder(L,PL).`: no body literal binds it and `image` has one constant
-% import-nudge: grounded `X` to `img` in `fire_monkey(X):-close_by_monkey(P,M).`: no body literal binds it and `image` has one constant
+% import-nudge: grounded `X` to `img` in `up_ladder(X):-on_ladder(P,L),on_pl_player(P,PL),on_pl_ladder(L,PL).`: no body literal binds it, and `image` has one constant
+% import-nudge: grounded `X` to `img` in `right_ladder(X):-left_of_ladder(P,L),on_pl_player(P,PL),on_pl_ladder(L,PL).`: no body literal binds it, and `image` has one constant
+% import-nudge: grounded `X` to `img` in `left_ladder(X):-right_of_ladder(P,L),on_pl_player(P,PL),on_pl_ladder(L,PL).`: no body literal binds it, and `image` has one constant
+% import-nudge: grounded `X` to `img` in `fire_monkey(X):-close_by_monkey(P,M).`: no body literal binds it, and `image` has one constant
 
 :- env kangaroo_style.
 

@@ -1,9 +1,10 @@
 % Imported from the NUDGE rule set seaquest_style/.
-% import-nudge: grounded `X` to `img` in `up_air(X):-oxygen_low(B).`: no body literal binds it and `image` has one constant
-% import-nudge: grounded `X` to `img` in `fire_left(X):-same_depth_enemy(P,E),visible_enemy(E),facing_left(P),right_of_enemy(P,E).`: no body literal binds it and `image` has one constant
-% import-nudge: grounded `X` to `img` in `left_to_diver(X):-right_of_diver(P,D),close_by_diver(P,D),visible_diver(D).`: no body literal binds it and `image` has one constant
-% import-nudge: grounded `X` to `img` in `up_evade(X):-close_by_missile(P,M),visible_missile(M).`: no body literal binds it and `image` has one constant
-% import-nudge: grounded `X` to `img` in `down_evade(X):-close_by_missile(P,M),visible_missile(M).`: no body literal binds it and `image` has one constant
+% import-nudge: grounded `X` to `img` in `noop(X):-.`: a fact, and `image` has one constant
+% import-nudge: grounded `X` to `img` in `up_air(X):-oxygen_low(B).`: no body literal binds it, and `image` has one constant
+% import-nudge: grounded `X` to `img` in `fire_left(X):-same_depth_enemy(P,E),visible_enemy(E),facing_left(P),right_of_enemy(P,E).`: no body literal binds it, and `image` has one constant
+% import-nudge: grounded `X` to `img` in `left_to_diver(X):-right_of_diver(P,D),close_by_diver(P,D),visible_diver(D).`: no body literal binds it, and `image` has one constant
+% import-nudge: grounded `X` to `img` in `up_evade(X):-close_by_missile(P,M),visible_missile(M).`: no body literal binds it, and `image` has one constant
+% import-nudge: grounded `X` to `img` in `down_evade(X):-close_by_missile(P,M),visible_missile(M).`: no body literal binds it, and `image` has one constant
 
 :- env seaquest_style.
 

@@ -1,5 +1,6 @@
 % Imported from the NUDGE rule set threefish_style/.
 % import-nudge: renamed `type` to `type_` (a reserved word of the rule language)
+% import-nudge: grounded `X` to `obj1` in `idle(X):-.`: a fact, and `agent` has one constant
 
 :- env threefish_style.
 
