@@ -105,3 +105,41 @@ def test_valuations_missing_from_the_library_are_reported(tmp_path: Path) -> Non
         "`near_lift` has no function in meetingroom's valuation library; bind it with "
         '`= "file.py"` or pass `--valuations MODULE`',
     )
+
+
+def rule_set(folder: Path, preds: str, clauses: str, consts="image:img\nplayer:obj1\n") -> Path:
+    for name, text in {
+        "consts.txt": consts,
+        "preds.txt": preds,
+        "neural_preds.txt": "on_target_floor:1:image\n",
+        "clauses.txt": clauses,
+        "bk.txt": "",
+    }.items():
+        (folder / name).write_text(text, encoding="utf-8")
+    return folder
+
+
+def test_a_repeated_head_variable_is_ground_only_where_its_positions_agree(tmp_path) -> None:
+    folder = rule_set(
+        tmp_path,
+        "north_go:2:image,player\n",
+        "north_go(X,X):-on_target_floor(img).\nnorth_go(X,Y):-on_target_floor(Y).\n",
+    )
+    result = import_nudge(folder, environment("meetingroom_options"))
+    assert "north_go(X, X) :- on_target_floor(img)." in result.text  # E103 stays visible
+    assert "north_go(img, Y) :- on_target_floor(Y)." in result.text
+
+
+def test_a_head_of_the_wrong_arity_is_kept_for_the_checker(tmp_path) -> None:
+    folder = rule_set(tmp_path, "north_go:1:image\n", "north_go(X,Y):-on_target_floor(Y).\n")
+    result = import_nudge(folder, environment("meetingroom_options"))
+    assert "north_go(X, Y) :- on_target_floor(Y)." in result.text
+
+
+def test_reserved_words_used_only_in_clauses_are_renamed_too(tmp_path) -> None:
+    folder = rule_set(
+        tmp_path, "north_go:1:image\n", "north_go(X):-with(X).\nwith(X):-on_target_floor(X).\n"
+    )
+    result = import_nudge(folder, environment("meetingroom_options"))
+    assert "with_(X) :- on_target_floor(X)." in result.text
+    assert result.diagnostics == ()
