@@ -149,7 +149,11 @@ def import_nudge_command(
         ),
     ],
     env: Annotated[
-        str | None, typer.Option(help="The environment the rule set is for (maps action heads).")
+        str | None,
+        typer.Option(
+            help="The environment the rule set is for (maps action heads): a registered name, "
+            "or a rule file whose `:- env` line the import copies (`--env rules/freeway.pl`)."
+        ),
     ] = None,
     valuations: Annotated[
         str | None,
@@ -164,14 +168,20 @@ def import_nudge_command(
     Then run `nudge lint` on the result: it reports what NUDGE silently ignored.
     """
     from nudge_dsl.environments import find_environment
-    from nudge_dsl.nudge_import import RULE_SET_FILES, import_nudge
+    from nudge_dsl.nudge_import import RULE_SET_FILES, environment_of_rule_file, import_nudge
 
-    info = None
-    if env is not None:
+    info, name = None, env
+    if env is not None and env.endswith(".pl"):
+        declared = environment_of_rule_file(Path(env))
+        if declared.info is None:
+            typer.echo(render_text(list(declared.diagnostics), 1), err=True)
+            raise typer.Exit(1)
+        info, name = declared.info, declared.declaration
+    elif env is not None:
         info = find_environment(env).info
         if info is None:
             raise typer.BadParameter(f"unknown environment `{env}`", param_hint="--env")
-    result = import_nudge(directory, info, env, valuations)
+    result = import_nudge(directory, info, name, valuations)
     for note in result.notes:
         typer.echo(f"note: {note}", err=True)
     if result.diagnostics:

@@ -28,7 +28,7 @@ from .suggest import did_you_mean
 
 FEATURES, ACTIONS = "features", "actions"  # keywords nudge reads; the rest go to gymnasium.make
 ACTION_NAME = re.compile(r"[a-z][A-Za-z0-9_]*")
-EXTRAS_PREFIX = "nudge_dsl.envs."  # features shipped with an optional extra (minigrid)
+EXTRAS_PREFIX = "nudge_dsl.envs."  # features shipped with an optional extra (minigrid, atari)
 
 
 class AdapterError(UserError, ValueError):
@@ -195,6 +195,11 @@ def _registered(env_id: str) -> str | None:
             "MiniGrid ids come with the [minigrid] extra; name its features, "
             '`features = "nudge_dsl.envs.minigrid:ObjectView"`, which registers them'
         )
+    if hint is None and name.startswith("ALE/"):
+        hint = (
+            "Atari ids come with the [atari] extra; name its features, "
+            '`features = "nudge_dsl.envs.atari:ObjectSlots"`, which registers them'
+        )
     return f"gymnasium has no environment `{name}`" + (f"; {hint}" if hint else "")
 
 
@@ -205,8 +210,7 @@ def _action_names(env, features_info, given, count: int) -> tuple[tuple[str, ...
         if len(names) != count:
             return (), f"`actions` names {len(names)} actions; the env has {count}"
         return names, None
-    for source in (features_info, env.unwrapped):
-        names = getattr(source, "action_names", None)
+    for names in (getattr(features_info, "action_names", None), _wrapper_attr(env, "action_names")):
         if isinstance(names, tuple | list) and len(names) == count:
             return tuple(names), None
     actions = getattr(env.unwrapped, "actions", None)
@@ -214,6 +218,14 @@ def _action_names(env, features_info, given, count: int) -> tuple[tuple[str, ...
         return tuple(member.name for member in actions), None
     example = ", ".join(f"a{i}" for i in range(count))
     return (), f"its {count} actions have no names; name them in order: `actions = [{example}]`"
+
+
+def _wrapper_attr(env, name: str):
+    """The attribute of the outermost wrapper (or the env itself) that has it, else None."""
+    try:
+        return env.get_wrapper_attr(name)
+    except AttributeError:
+        return None
 
 
 def _hashable(value):

@@ -27,6 +27,7 @@ _OPTION_HEAD = re.compile(r"^opt\d+(_|$)")
 _WORD = re.compile(r"(?<![A-Za-z0-9_*])([a-z0-9_*]+)(?![A-Za-z0-9_*])")
 _VARIABLE = re.compile(r"(?<![A-Za-z0-9_])([A-Z][A-Za-z0-9_]*)(?![A-Za-z0-9_])")
 _SIGNATURE_LINE = re.compile(r"^([a-z0-9_]+):(\d+):([a-z0-9_]*(?:,[a-z0-9_]+)*)$")
+TYPING = "type"  # NUDGE's typing predicate, `type(O, tag)`, with `type:tag` lines in consts.txt
 _CONSTS_LINE = re.compile(r"^([a-z0-9_]+):([a-z0-9*_]+(?:,[a-z0-9*_]+)*)$")
 _IDENTIFIER = re.compile(r"^[a-z0-9][A-Za-z0-9_]*$")
 
@@ -63,20 +64,34 @@ def import_nudge(
     types = reader.constants()
     heads = reader.signatures("preds.txt")
     valuations = reader.signatures("neural_preds.txt")
-    clause_words = reader.words("clauses.txt") | reader.words("bk.txt")
+    tags = reader.type_tags()
+    typing = next((v for v in valuations if v.name == TYPING and len(v.types) == 2), None)
+    if typing is None or not tags:
+        tags = {}
+    else:  # each variable is typed by its other literals; NUDGE's typing literal goes
+        valuations = [v for v in valuations if v is not typing]
+        types.pop(TYPING, None)
+        pairs = ", ".join(f"{tag} → {kind}" for tag, kind in tags.items())
+        notes_typing = (
+            f"dropped NUDGE's typing literals `type(O, tag)`: each variable's type comes from "
+            f"its other literals ({pairs}), and a relation is false for an absent object"
+        )
+    clause_words = reader.words("clauses.txt", tags) | reader.words("bk.txt", tags)
     renamed = _reserved_renames(types, heads, valuations, clause_words)
     notes = [
         f"renamed `{old}` to `{new}` (a reserved word of the rule language)"
         for old, new in renamed.items()
     ]
+    if tags:
+        notes.append(notes_typing)
     rename = _renamer(renamed)
     types = {rename(t): [rename(c) for c in consts] for t, consts in types.items()}
     heads = [_renamed_signature(h, rename) for h in heads]
-    clauses = reader.clauses("clauses.txt", heads, types, rename, notes)
+    clauses = reader.clauses("clauses.txt", heads, types, rename, notes, tags)
     facts = []
     if (directory / "bk.txt").is_file():
-        facts = reader.clauses("bk.txt", heads, types, rename, notes)
-    name = environment.name if environment else environment_name
+        facts = reader.clauses("bk.txt", heads, types, rename, notes, tags)
+    name = environment_name or (environment.name if environment else None)
     options = [h for h in heads if _OPTION_HEAD.match(h.name)]
     if options and environment is None:
         reader.report_at_directory(
@@ -93,7 +108,8 @@ def import_nudge(
         )
     library = environment.valuation_module if environment else None
     library_functions = _library_functions(library) if valuation_module is None else None
-    notes += _unmapped_valuations(valuations, library_functions, library, name, rename)
+    env_name = environment.name if environment else name
+    notes += _unmapped_valuations(valuations, library_functions, library, env_name, rename)
     lines = [f"% Imported from the NUDGE rule set {directory.name}/."]
     lines += [f"% import-nudge: {note}" for note in notes]
     lines.append("")
@@ -125,6 +141,33 @@ def import_nudge(
             "clauses.txt",
         )
     return ImportResult(text, tuple(reader.diagnostics), tuple(notes))
+
+
+@dataclass(frozen=True)
+class RuleFileEnvironment:
+    """The environment a rule file declares, for `import-nudge --env FILE.pl`."""
+
+    info: EnvironmentInfo | None
+    declaration: str | None  # what follows `:- env`, to write into the imported file
+    diagnostics: tuple[Diagnostic, ...] = ()
+
+
+def environment_of_rule_file(path: Path) -> RuleFileEnvironment:
+    from .checks import check_source
+
+    source = SourceFile.read(path)
+    result = check_source(source, lints=False)
+    errors = tuple(d for d in result.diagnostics if d.is_error)
+    decl = result.symbols.environment_decl
+    if decl is None and not errors:
+        message = "declares no environment to import the rule set for"
+        hint = 'give it an `:- env` line, e.g. `:- env gym("ALE/Freeway-v5") with ...`'
+        errors = (Diagnostic(source, source.span_at(0, 0), "E006", message, hint),)
+    if errors or decl is None:
+        return RuleFileEnvironment(None, None, errors)
+    text = source.text[decl.span.start_offset : decl.span.end_offset]
+    declaration = re.sub(r"^:-\s*env\s+", "", text).removesuffix(".").strip()
+    return RuleFileEnvironment(result.symbols.environment, declaration)
 
 
 def _reserved_renames(types, heads, valuations, clause_words: set[str]) -> dict[str, str]:
@@ -208,12 +251,12 @@ class _RuleSetReader:
         ]
         return source, numbered
 
-    def words(self, name: str) -> set[str]:
+    def words(self, name: str, tags: dict[str, str]) -> set[str]:
         """Every lowercase word of a file (names, constants), for renaming reserved words."""
         if not (self.directory / name).is_file():
             return set()
         _, lines = self.lines(name)
-        return {word for _, line in lines for word in _WORD.findall(line)}
+        return {word for _, line in lines for word in _WORD.findall(_untyped(line, tags))}
 
     def report_at_directory(self, message: str, hint: str, name: str = "preds.txt") -> None:
         path = self.directory / name
@@ -252,6 +295,24 @@ class _RuleSetReader:
             types[match.group(1)] = [c for c in constants if _IDENTIFIER.match(c)]
         return types
 
+    def type_tags(self) -> dict[str, str]:
+        """NUDGE's `type:tag` lines when each names the one object type on the line before
+        it (`oplayer:obj1` then `type:player`); {} for any other use of `type`, where the
+        typing literals tell objects of one type apart and must stay."""
+        _, lines = self.lines("consts.txt")
+        tags, previous = {}, None
+        for _, line in lines:
+            match = _CONSTS_LINE.match(line)
+            if match is None:
+                continue
+            if match.group(1) == TYPING:
+                tag = match.group(2).split(",")
+                if previous is None or len(tag) != 1 or tag[0] in tags:
+                    return {}
+                tags[tag[0]] = previous
+            previous = match.group(1) if match.group(1) != TYPING else None
+        return tags
+
     def signatures(self, name: str) -> list[NudgeSignature]:
         source, lines = self.lines(name)
         found = []
@@ -270,11 +331,20 @@ class _RuleSetReader:
         return found
 
     def clauses(
-        self, name: str, heads: list[NudgeSignature], types: dict[str, list[str]], rename, notes
+        self,
+        name: str,
+        heads: list[NudgeSignature],
+        types: dict[str, list[str]],
+        rename,
+        notes,
+        tags: dict[str, str],
     ) -> list[str]:
         _, lines = self.lines(name)
         head_types = {head.name: head.types for head in heads}
-        return [_convert_clause(rename(line), head_types, types, notes) for _, line in lines]
+        return [
+            _convert_clause(rename(_untyped(line, tags)), head_types, types, notes)
+            for _, line in lines
+        ]
 
     def head_declaration(self, head: NudgeSignature, actions: tuple[str, ...]) -> str:
         signature = _signature(head)
@@ -294,6 +364,27 @@ class _RuleSetReader:
             )
             action = head.name.split("_")[0]
         return f":- action {signature} = {action}."
+
+
+def _untyped(line: str, tags: dict[str, str]) -> str:
+    """The clause without its `type(V, tag)` literals, for the tags consts.txt defines."""
+    if not tags:
+        return line
+    head, separator, body = line.partition(":-")
+    if not separator:
+        return line
+    literals, depth, start = [], 0, 0
+    text = body.strip().removesuffix(".")
+    for index, char in enumerate(text + ","):
+        depth += {"(": 1, ")": -1}.get(char, 0)
+        if char == "," and depth == 0:
+            literals.append(text[start:index].strip())
+            start = index + 1
+    typing = re.compile(
+        rf"^{TYPING}\(\s*[A-Z][A-Za-z0-9_]*\s*,\s*({'|'.join(map(re.escape, tags))})\s*\)$"
+    )
+    kept = [literal for literal in literals if literal and not typing.match(literal)]
+    return f"{head}:-{','.join(kept)}."
 
 
 def _action_for(head: str, actions: tuple[str, ...]) -> str | None:

@@ -12,18 +12,36 @@ MINIGRID_SKIP = pytest.mark.skipif(
 )
 
 
+HAS_ATARI = all(importlib.util.find_spec(m) is not None for m in ("ocatari", "ale_py"))
+ATARI_SKIP = pytest.mark.skipif(
+    not HAS_ATARI, reason="Atari is the [atari] extra: pip install -e '.[atari]'"
+)
+ATARI_GAMES = ("freeway", "seaquest", "kangaroo")
+
+
 def needs_minigrid(path: Path) -> bool:
     return path.name.startswith("minigrid")
 
 
+def needs_atari(path: Path) -> bool:
+    return path.name.startswith(ATARI_GAMES)
+
+
+def extra_marks(path: Path) -> list:
+    return [MINIGRID_SKIP] * needs_minigrid(path) + [ATARI_SKIP] * needs_atari(path)
+
+
 def with_extras(paths: list[Path]) -> list:
-    """Paths as test parameters; a MiniGrid rule file skips, saying why, without the extra."""
-    return [pytest.param(p, marks=[MINIGRID_SKIP] if needs_minigrid(p) else [], id=p.name)
-            for p in paths]  # fmt: skip
+    """Paths as test parameters; a rule file of an extra skips, saying why, without it."""
+    return [pytest.param(p, marks=extra_marks(p), id=p.name) for p in paths]
+
+
+def installed(path: Path) -> bool:
+    return (HAS_MINIGRID or not needs_minigrid(path)) and (HAS_ATARI or not needs_atari(path))
 
 
 ALL_SHIPPED_RULES = sorted((ROOT / "rules").glob("*.pl"))
-SHIPPED_RULES = [p for p in ALL_SHIPPED_RULES if HAS_MINIGRID or not needs_minigrid(p)]
+SHIPPED_RULES = [p for p in ALL_SHIPPED_RULES if installed(p)]
 GOLDEN_RULES = sorted((ROOT / "tests" / "golden").glob("*.pl"))
 
 

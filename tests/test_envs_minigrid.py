@@ -157,7 +157,8 @@ def test_every_minigrid_id_encodes_inside_its_observation_space() -> None:
         env = ObjectView(gym.make(env_id))
         try:
             obs, _ = env.reset(seed=0)
-        except DependencyNotInstalled:  # MiniGrid's own extras: WFC needs imageio
+        except (DependencyNotInstalled, FileNotFoundError):  # WFC: imageio, and pattern files
+            assert "WFC" in env_id, env_id  # that some minigrid wheels lack
             continue
         env.action_space.seed(0)
         for _ in range(10):

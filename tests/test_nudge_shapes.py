@@ -22,6 +22,7 @@ GOLDEN = Path(__file__).resolve().parent / "golden" / "nudge"
 ATARI = ("noop", "fire", "up", "right", "left", "down")
 SHAPES = {  # rule set → the actions of the environment it is for (stand-ins but MeetingRoom)
     "getout_style": ("stay", "jump", "left", "right"),
+    "freeway_style": ("noop", "up", "down"),
     "seaquest_style": ATARI,
     "kangaroo_style": ATARI,
     "threefish_style": ("up", "down", "idle"),

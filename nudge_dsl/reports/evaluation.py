@@ -23,6 +23,7 @@ def evaluation_text(result: Evaluation, checkpoint: str = "") -> str:
         f"  success       {result.success_rate:.1%}",
         f"  return        {result.mean_return:.3f} ± {_number(result.return_interval, '.3f')}"
         " (95% interval of the mean)",
+        *([] if math.isnan(result.mean_score) else [f"  score         {result.mean_score:g}"]),
         f"  length        {result.mean_length:.1f} steps",
         f"  meta entropy  {_number(result.meta_entropy, '.3f')} nats per decision",
     ]

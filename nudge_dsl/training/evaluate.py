@@ -52,12 +52,14 @@ class Evaluation:
     return_interval: float = math.nan  # half-width of the 95% interval of the mean return
     meta_entropy: float = math.nan  # mean over meta decisions, in nats
     options: tuple[OptionUsage, ...] = field(default=())
+    mean_score: float = math.nan  # the env's `info["score"]` at the end, where it gives one
 
     def __str__(self) -> str:
         how = "greedy" if self.greedy else "sampled"
+        score = "" if math.isnan(self.mean_score) else f", score {self.mean_score:g}"
         return (
             f"{self.episodes} episodes ({how}): success {self.success_rate:.1%}, "
-            f"return {self.mean_return:.3f}, length {self.mean_length:.1f}"
+            f"return {self.mean_return:.3f}{score}, length {self.mean_length:.1f}"
         )
 
     def as_dict(self) -> dict:
@@ -70,6 +72,7 @@ class Evaluation:
                 "mean_return": self.mean_return,
                 "return_interval_95": self.return_interval,
                 "mean_length": self.mean_length,
+                "mean_score": self.mean_score,
                 "meta_entropy": self.meta_entropy,
                 "options": [vars(o) for o in self.options],
             }
@@ -117,7 +120,7 @@ def _evaluate(agent, env, episodes, seed, greedy, chooser, watch, success_rule) 
     hierarchy = Hierarchy(agent, n) if k else None
     finished = np.zeros(n, bool)
     success = np.zeros(n, bool)
-    returns, lengths = np.zeros(n), np.zeros(n)
+    returns, lengths, scores = np.zeros(n), np.zeros(n), np.full(n, math.nan)
     choice = torch.zeros(n, dtype=torch.long)  # the meta choice in force
     flat_needs = torch.ones(n, dtype=torch.bool)
     option_steps, option_runs = np.zeros(max(k, 1)), np.zeros(max(k, 1))
@@ -152,6 +155,8 @@ def _evaluate(agent, env, episodes, seed, greedy, chooser, watch, success_rule) 
         lengths += live
         done = terminated | truncated
         success |= live & successes(success_rule, terminated, truncated, reward, info)
+        if "score" in info:
+            scores = np.where(live & done, np.asarray(info["score"], float), scores)
         finished |= done
         if k:
             _, _, beta = agent.option_outputs(agent.features(obs))
@@ -182,4 +187,5 @@ def _evaluate(agent, env, episodes, seed, greedy, chooser, watch, success_rule) 
         Z_95 * float(returns.std(ddof=1)) / math.sqrt(n) if n > 1 else math.nan,
         float(decisions.mean()) if len(decisions) else math.nan,
         usage,
+        float(scores.mean()),
     )
