@@ -207,7 +207,7 @@ def test_the_shipped_nudge_import_is_import_nudges_output() -> None:
 def test_freeway_trains_evaluates_plays_and_plots(tmp_path: Path) -> None:
     pytest.importorskip("matplotlib")
     text = (ROOT / "rules" / "freeway.pl").read_text(encoding="utf-8")
-    short = text.replace("atari:Freeway\"", "atari:Freeway\", max_num_frames_per_episode = 400")
+    short = text.replace('atari:Freeway"', 'atari:Freeway", max_num_frames_per_episode = 400')
     assert short != text  # ALE's own keyword: 100-step episodes keep the test quick
     (tmp_path / "freeway.pl").write_text(short, encoding="utf-8")
     result = runner.invoke(
