@@ -6,6 +6,10 @@ MeetingRoom with 1 building × 4 floors (the thesis setting): the single environ
 the vector environment at N = 16, 256, 1,024 and 4,096, and MiniGrid's
 `MiniGrid-FourRooms-v0` as the external anchor (`pip install minigrid`, the `bench`
 extra). Each figure is the best of three timed runs of about `--seconds` each.
+
+With the `[atari]` extra, Freeway and Seaquest too: ALE alone, OCAtari's own `OCAtari`
+env (RAM mode), nudge's adapter as one env, and the adapter's vector env at N = 8 as
+training makes it from the rule file, all side by side.
 """
 
 from __future__ import annotations
@@ -70,11 +74,60 @@ def main() -> None:
     except ImportError:
         print("minigrid is not installed: pip install 'nudge-dsl[bench]' for the anchor")
     anchor_rate = rows[-1][1] if rows[-1][0].startswith("MiniGrid") else None
+    atari = atari_rows(args.seconds)
     print(f"random actions, resets included, 1 building x 4 floors, best of 3 x {args.seconds} s")
     print(f"{'environment':<32} {'steps/s':>14} {'vs MiniGrid':>12}")
     for name, rate in rows:
         ratio = f"{rate / anchor_rate:>11,.1f}×" if anchor_rate else ""
         print(f"{name:<32} {rate:>14,.0f} {ratio}")
+    if atari:
+        print(f"\nAtari, ALE v5 defaults (frameskip 4, sticky 0.25), best of 3 x {args.seconds} s")
+        print(f"{'environment':<40} {'steps/s':>10} {'vs OCAtari':>11}")
+        for game, game_rows in atari.items():
+            reference = game_rows[1][1]
+            for name, rate in game_rows:
+                print(f"{game + ' ' + name:<40} {rate:>10,.0f} {rate / reference:>10.2f}×")
+
+
+def vector_env_rate(env, seconds: float) -> float:
+    """Steps per second of a gymnasium vector env: each step advances every copy."""
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    count = env.num_envs
+    steps, start = 0, time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        for _ in range(50):
+            env.step(rng.integers(0, env.single_action_space.n, count))
+        steps += 50 * count
+    return steps / (time.perf_counter() - start)
+
+
+def atari_rows(seconds: float) -> dict[str, list[tuple[str, float]]]:
+    try:
+        from ocatari.core import OCAtari
+
+        import nudge_dsl.envs.atari as atari
+    except ImportError:
+        print("ocatari is not installed: pip install 'nudge-dsl[atari]' for the Atari rows")
+        return {}
+    from nudge_dsl.checks import check_source
+    from nudge_dsl.compiler import lower
+    from nudge_dsl.source import SourceFile
+    from nudge_dsl.training.session import environment_keywords, make_vector_env
+
+    found = {}
+    for game in ("Freeway", "Seaquest"):
+        ale_id = f"ALE/{game}-v5"
+        program = lower(check_source(SourceFile.read(f"rules/{game.lower()}.pl")))
+        vector = make_vector_env(program, 8, environment_keywords(program))
+        found[game] = [
+            ("ALE alone", best(single_rate, gym.make(ale_id), seconds)),
+            ("OCAtari (ram)", best(single_rate, OCAtari(ale_id, mode="ram", hud=False), seconds)),
+            ("nudge adapter", best(single_rate, getattr(atari, game)(gym.make(ale_id)), seconds)),
+            ("nudge vector env N=8", best(vector_env_rate, vector, seconds)),
+        ]
+        vector.close()
+    return found
 
 
 if __name__ == "__main__":

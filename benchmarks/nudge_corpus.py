@@ -14,6 +14,7 @@ rule set and a count.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import time
 from pathlib import Path
 
@@ -27,10 +28,11 @@ from nudge_dsl.environments import (
     find_environment,
     known_environments,
 )
-from nudge_dsl.nudge_import import import_nudge
+from nudge_dsl.nudge_import import environment_of_rule_file, import_nudge
 from nudge_dsl.source import SourceFile
 
 ROOT = Path(__file__).resolve().parent.parent
+ATARI_GAMES = ("freeway", "seaquest", "kangaroo")  # rule sets imported for rules/GAME.pl
 
 
 def rule_sets(directories: list[Path]) -> list[Path]:
@@ -40,11 +42,18 @@ def rule_sets(directories: list[Path]) -> list[Path]:
     return found
 
 
-def environment_for(rule_set: Path) -> EnvironmentInfo | None:
-    """The installed environment a folder of the path is named after (`meetingroom`)."""
+def environment_for(rule_set: Path) -> tuple[EnvironmentInfo | None, str | None]:
+    """The installed environment a folder of the path is named after (`meetingroom`), or
+    the Atari game's (`freeway`, `seaquest_style`), as `rules/GAME.pl` declares it."""
     parts = set(rule_set.parts)
     names = [n for n in known_environments() if n in parts or f"{n}_flat" in parts]
-    return find_environment(names[0]).info if names else None
+    if names:
+        return find_environment(names[0]).info, None
+    games = [g for g in ATARI_GAMES if g in parts or f"{g}_style" in parts]
+    if games and importlib.util.find_spec("ocatari") is not None:
+        declared = environment_of_rule_file(ROOT / "rules" / f"{games[0]}.pl")
+        return declared.info, declared.declaration
+    return None, None
 
 
 def stand_in(rule_set: Path) -> EnvironmentInfo:
@@ -60,14 +69,14 @@ def zeros(obs, *arguments):
 
 
 def run_one(rule_set: Path) -> tuple[str, bool]:
-    info = environment_for(rule_set)
+    info, declaration = environment_for(rule_set)
     stand_ins = info is None
     if stand_ins:
         plain = import_nudge(rule_set)
         if plain.text is None and not (rule_set / "preds.txt").is_file():
             return f"not imported: {plain.diagnostics[0].message}", False
         info = stand_in(rule_set)
-    result = import_nudge(rule_set, info)
+    result = import_nudge(rule_set, info, declaration)
     if result.text is None:
         return f"not imported: {result.diagnostics[0].message}", False
     valuations = None
