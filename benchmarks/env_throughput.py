@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -25,6 +26,7 @@ from nudge_dsl.envs.meetingroom.env import MeetingRoom
 from nudge_dsl.envs.meetingroom.vector import MeetingRoomVector
 
 THESIS = {"n_buildings": 1, "n_floors": 4}
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def single_rate(env: gym.Env, seconds: float) -> float:
@@ -118,15 +120,20 @@ def atari_rows(seconds: float) -> dict[str, list[tuple[str, float]]]:
     found = {}
     for game in ("Freeway", "Seaquest"):
         ale_id = f"ALE/{game}-v5"
-        program = lower(check_source(SourceFile.read(f"rules/{game.lower()}.pl")))
-        vector = make_vector_env(program, 8, environment_keywords(program))
-        found[game] = [
-            ("ALE alone", best(single_rate, gym.make(ale_id), seconds)),
-            ("OCAtari (ram)", best(single_rate, OCAtari(ale_id, mode="ram", hud=False), seconds)),
-            ("nudge adapter", best(single_rate, getattr(atari, game)(gym.make(ale_id)), seconds)),
-            ("nudge vector env N=8", best(vector_env_rate, vector, seconds)),
-        ]
-        vector.close()
+        rule_file = ROOT / "rules" / f"{game.lower()}.pl"
+        program = lower(check_source(SourceFile.read(rule_file)))
+        envs = {
+            "ALE alone": (single_rate, gym.make(ale_id)),
+            "OCAtari (ram)": (single_rate, OCAtari(ale_id, mode="ram", hud=False)),
+            "nudge adapter": (single_rate, getattr(atari, game)(gym.make(ale_id))),
+            "nudge vector env N=8": (
+                vector_env_rate,
+                make_vector_env(program, 8, environment_keywords(program)),
+            ),
+        }
+        found[game] = [(name, best(measure, env, seconds)) for name, (measure, env) in envs.items()]
+        for _, env in envs.values():
+            env.close()
     return found
 
 

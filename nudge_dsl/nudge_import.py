@@ -341,10 +341,16 @@ class _RuleSetReader:
     ) -> list[str]:
         _, lines = self.lines(name)
         head_types = {head.name: head.types for head in heads}
-        return [
-            _convert_clause(rename(_untyped(line, tags)), head_types, types, notes)
-            for _, line in lines
-        ]
+        converted = []
+        for _, line in lines:
+            untyped = _untyped(line, tags)
+            if untyped != line and ":-" not in untyped:
+                notes.append(
+                    f"`{line}` became a fact: its typing literals were its only test (that "
+                    "such an object is present)"
+                )
+            converted.append(_convert_clause(rename(untyped), head_types, types, notes))
+        return converted
 
     def head_declaration(self, head: NudgeSignature, actions: tuple[str, ...]) -> str:
         signature = _signature(head)
@@ -384,7 +390,7 @@ def _untyped(line: str, tags: dict[str, str]) -> str:
         rf"^{TYPING}\(\s*[A-Z][A-Za-z0-9_]*\s*,\s*({'|'.join(map(re.escape, tags))})\s*\)$"
     )
     kept = [literal for literal in literals if literal and not typing.match(literal)]
-    return f"{head}:-{','.join(kept)}."
+    return f"{head}:-{','.join(kept)}." if kept else f"{head.strip()}."
 
 
 def _action_for(head: str, actions: tuple[str, ...]) -> str | None:

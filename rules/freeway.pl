@@ -1,8 +1,8 @@
 % ω-NUDGE for Atari Freeway through OCAtari (the `[atari]` extra): the chicken crosses
 % the lower five lanes, then the upper five: each half is an option with a goal, over
 % waiting and stepping up. A crossing puts the chicken back on the bottom sidewalk, which
-% is the upper half's goal (a car's knock-back never reaches it). ALE v5 defaults:
-% frameskip 4, sticky actions 0.25.
+% is the upper half's goal: no knock-back from the upper half reaches it. ALE v5
+% defaults: frameskip 4, sticky actions 0.25.
 
 :- env gym("ALE/Freeway-v5") with features = "nudge_dsl.envs.atari:Freeway".
 

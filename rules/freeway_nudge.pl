@@ -1,6 +1,7 @@
 % Imported from the NUDGE rule set freeway/.
 % import-nudge: dropped NUDGE's typing literals `type(O, tag)`: each variable's type comes from its other literals (chicken → oagent, car → ocar), and a relation is false for an absent object
-% import-nudge: grounded `X` to `img` in `up(X):-.`: a fact, and `image` has one constant
+% import-nudge: `up(X):-type(O1,chicken).` became a fact: its typing literals were its only test (that such an object is present)
+% import-nudge: grounded `X` to `img` in `up(X).`: a fact, and `image` has one constant
 % import-nudge: grounded `X` to `img` in `noop_wait_right(X):-on_right(O2,O1),above_row(O2,O1),closeby(O2,O1),bottom5car(O2).`: no body literal binds it, and `image` has one constant
 % import-nudge: grounded `X` to `img` in `noop_wait_left(X):-on_left(O2,O1),above_row(O2,O1),closeby(O2,O1),top5car(O2).`: no body literal binds it, and `image` has one constant
 % import-nudge: grounded `X` to `img` in `down_back_right(X):-on_right(O2,O1),same_row(O2,O1),closeby(O2,O1),bottom5car(O2).`: no body literal binds it, and `image` has one constant

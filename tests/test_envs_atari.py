@@ -91,7 +91,29 @@ def test_freeway_puts_the_chicken_on_its_sidewalk_and_the_cars_in_lane_order() -
     lanes = [round(y * 210) for y in cars[:, 2]]
     assert lanes == sorted(lanes) and lanes[0] == 27 and lanes[-1] == 171
     assert env.action_names == ("noop", "up", "down")
+    assert (slots[:, 5:7] == 0).all()  # nothing has moved yet at a reset
     env.close()
+
+
+@atari
+def test_games_with_two_word_names_reach_ocatari() -> None:
+    import gymnasium as gym
+
+    from nudge_dsl.envs.atari import ObjectSlots
+
+    env = ObjectSlots(gym.make("ALE/SpaceInvaders-v5"))
+    assert env.game == "spaceinvaders" and env.reset(seed=0)[0].shape == (env.layout.size,)
+    env.close()
+
+
+def test_a_car_wrapping_round_the_screen_moves_the_short_way() -> None:
+    from types import SimpleNamespace
+
+    from nudge_dsl.envs.atari.objects import encode
+
+    layout = SlotLayout("toy", (("Car", 1),))
+    car = SimpleNamespace(category="Car", xywh=(158, 27, 8, 10), dx=156, dy=0, orientation=None)
+    assert encode([car], layout)[5] == -0.5  # from x 2 to x 158: 4 pixels left
 
 
 def _freeway_obs(chicken_xy, car_xy, car_dx=0.0, lane=0):
@@ -159,7 +181,12 @@ def test_seaquest_and_kangaroo_libraries_read_the_start_of_a_game() -> None:
     obs = torch.as_tensor(obs)[None]
     one = torch.tensor([0])
     assert seaquest.at_surface(obs, one, names=(("player",),)).item() == 1.0
-    assert seaquest.oxygen_low(obs, one, names=(("oxygen_bar",),)).item() == 0.0
+    # the game starts with no air, and OCAtari shows no bar: that is low
+    assert seaquest.oxygen_low(obs, one, names=(("oxygen_bar",),)).item() == 1.0
+    full = obs.clone()
+    bar = seaquest.LAYOUT.slot_of("oxygen_bar")
+    full[0, bar : bar + 4] = torch.tensor([1.0, 49 / 160, 170 / 210, 63 / 160])
+    assert seaquest.oxygen_low(full, one, names=(("oxygen_bar",),)).item() == 0.0
     assert seaquest.has_diver(obs, one, names=(("player",),)).item() == 0.0
     obs, _ = Kangaroo(gym.make("ALE/Kangaroo-v5")).reset(seed=0)
     obs = torch.as_tensor(obs)[None]

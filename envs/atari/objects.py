@@ -5,9 +5,11 @@ Each OCAtari object class gets as many slots as the game can show at once (OCAta
 `MAX_NB_OBJECTS`), and each slot holds eight values, `FIELDS`:
 
     present  1 if an object fills the slot, else 0 (and the rest of the slot is 0)
-    x, y     its top-left corner, divided by the screen's width (160) and height (210)
+    x, y     its top-left corner, divided by the screen's width (160) and height (210),
+             clipped to [-0.25, 1.25] (OCAtari places a few objects off the screen)
     w, h     its size, divided likewise
     dx, dy   its motion since the last step in pixels, divided by 8 and clipped to [-1, 1]
+             (0 after a reset; a wrap from one screen edge to the other is the short way)
     facing   1 if it faces right (east), -1 if left (west), 0 if it has no such heading
 
 Objects fill their class's slots in OCAtari's order, which keeps a game's fixed objects
@@ -130,13 +132,14 @@ def encode(objects, layout: SlotLayout) -> np.ndarray:
         start = layout.start(category, filled.get(category, 0))
         filled[category] = filled.get(category, 0) + 1
         x, y, w, h = obj.xywh
+        dx = obj.dx - SCREEN_WIDTH * np.sign(obj.dx) * (abs(obj.dx) > SCREEN_WIDTH / 2)
         out[start : start + len(FIELDS)] = (
             1.0,
             x / SCREEN_WIDTH,
             y / SCREEN_HEIGHT,
             w / SCREEN_WIDTH,
             h / SCREEN_HEIGHT,
-            np.clip(obj.dx / VELOCITY_SCALE, -1, 1),
+            np.clip(dx / VELOCITY_SCALE, -1, 1),  # a wrap past the screen's edge is not a leap
             np.clip(obj.dy / VELOCITY_SCALE, -1, 1),
             _facing(getattr(obj, "orientation", None)),
         )
@@ -169,7 +172,7 @@ class ObjectSlots(gym.Wrapper):
         from ocatari.ram.extract_ram_info import detect_objects_ram, init_objects
 
         self._detect, self._init = detect_objects_ram, init_objects
-        self.game = str(game)
+        self.game = str(game).replace("_", "")  # ALE's space_invaders is OCAtari's spaceinvaders
         self.layout = layout_of(self.game)
         self.action_names = tuple(action_name(m) for m in env.unwrapped.get_action_meanings())
         low = np.zeros(self.layout.size, np.float32)
@@ -185,15 +188,18 @@ class ObjectSlots(gym.Wrapper):
         _, info = self.env.reset(seed=seed, options=options)
         self.objects = self._init(self.game, False)
         self.score = 0.0
-        return self._observe(), self._info(info)
+        return self._observe(first=True), self._info(info)
 
     def step(self, action):
         _, reward, terminated, truncated, info = self.env.step(action)
         self.score += float(reward)
         return self._observe(), reward, terminated, truncated, self._info(info)
 
-    def _observe(self) -> np.ndarray:
+    def _observe(self, first: bool = False) -> np.ndarray:
         self._detect(self.objects, self.env.unwrapped.ale.getRAM(), self.game, False)
+        if first:  # OCAtari's fresh objects start at its defaults: no motion yet, not a leap
+            for obj in self.objects:
+                obj._save_prev()
         observation = encode(self.objects, self.layout)
         return np.clip(observation, self.observation_space.low, self.observation_space.high)
 

@@ -4,7 +4,7 @@
 
 Objects: `player`, `shark1` … `shark12`, `submarine1` … `submarine12`, `diver1` …
 `diver4`, `enemy_missile1` … `enemy_missile4`, `surface_submarine`, `player_missile`,
-`oxygen_bar`, `collected_diver1` … `collected_diver6` (or `obj1` … `obj37` in slot
+`oxygen_bar`, `collected_diver1` … `collected_diver6` (or `obj1` … `obj42` in slot
 order). The names NUDGE's Seaquest rule sets use are here; an "enemy" is a shark or a
 submarine. `at_surface` and `has_diver` serve ω-NUDGE's rule file.
 """
@@ -92,9 +92,10 @@ def facing_right(obs, player, *, names):
 
 @objects_at(LAYOUT, 0)
 def oxygen_low(obs, bar, *, names):
-    """`oxygen_low(B)`: the oxygen bar B is under a quarter full (16 of 63 pixels)."""
+    """`oxygen_low(B)`: the oxygen bar B is under a quarter full (16 of 63 pixels). OCAtari
+    removes the bar when the air is at 0, so an absent bar is empty: low, as in NUDGE."""
     b = objects(obs, LAYOUT, names[0], bar)
-    return truth(b.width < OXYGEN_LOW, b.present)
+    return ((b.width < OXYGEN_LOW) | (b.present == 0)).to(obs.dtype)
 
 
 @objects_at(LAYOUT, 0)
