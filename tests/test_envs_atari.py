@@ -254,3 +254,22 @@ def test_freeway_trains_evaluates_plays_and_plots(tmp_path: Path) -> None:
     result = runner.invoke(app, ["plot", str(run), "-o", str(tmp_path / "curve.png")])
     assert result.exit_code == 0, result.output
     assert (tmp_path / "curve.png").stat().st_size > 0
+
+
+@atari
+@pytest.mark.parametrize("game", ["seaquest", "kangaroo"])
+def test_seaquest_and_kangaroo_train_and_evaluate(game: str, tmp_path: Path) -> None:
+    text = (ROOT / "rules" / f"{game}.pl").read_text(encoding="utf-8")
+    marker = f'atari:{game.capitalize()}"'
+    (tmp_path / f"{game}.pl").write_text(
+        text.replace(marker, f"{marker}, max_num_frames_per_episode = 400"), encoding="utf-8"
+    )
+    result = runner.invoke(
+        app,
+        ["train", str(tmp_path / f"{game}.pl"), "--steps", "256", "--envs", "2",
+         "--out", str(tmp_path), "--set", "evaluations=0", "--set", "eval_episodes=1"],
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    run = next(p for p in tmp_path.iterdir() if p.is_dir())
+    result = runner.invoke(app, ["eval", str(run), "--episodes", "2"])
+    assert result.exit_code == 0 and "score" in result.output, result.output
