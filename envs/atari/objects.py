@@ -85,6 +85,14 @@ class SlotLayout:
                 return category
         raise AssertionError(name)
 
+    def first_rows(self) -> tuple[dict[str, int], dict[str, int]]:
+        """Each class's first slot row and the row past its last: fresh, for `encode`."""
+        first, past, row = {}, {}, 0
+        for category, count in self.classes:
+            first[category], past[category] = row, row + count
+            row += count
+        return first, past
+
     def descriptions(self) -> list[str]:
         """One line per value, for `nudge check-env` and the docs."""
         return [
@@ -122,28 +130,29 @@ def layout_of(game: str) -> SlotLayout:
 
 def encode(objects, layout: SlotLayout) -> np.ndarray:
     """The slot vector of OCAtari's object list."""
-    out = np.zeros(layout.size, np.float32)
-    filled: dict[str, int] = {}
-    counts = dict(layout.classes)
+    rows = np.zeros((layout.slots, len(FIELDS)), np.float32)
+    next_row, last_row = layout.first_rows()
     for obj in objects:
         category = getattr(obj, "category", None)
-        if not obj or category not in counts or filled.get(category, 0) >= counts[category]:
+        row = next_row.get(category)
+        if row is None or row >= last_row[category] or not obj:
             continue
-        start = layout.start(category, filled.get(category, 0))
-        filled[category] = filled.get(category, 0) + 1
+        next_row[category] = row + 1
         x, y, w, h = obj.xywh
-        dx = obj.dx - SCREEN_WIDTH * np.sign(obj.dx) * (abs(obj.dx) > SCREEN_WIDTH / 2)
-        out[start : start + len(FIELDS)] = (
+        dx, dy = obj.dx, obj.dy
+        if abs(dx) > SCREEN_WIDTH / 2:  # a wrap past the screen's edge is not a leap
+            dx -= SCREEN_WIDTH if dx > 0 else -SCREEN_WIDTH
+        rows[row] = (
             1.0,
             x / SCREEN_WIDTH,
             y / SCREEN_HEIGHT,
             w / SCREEN_WIDTH,
             h / SCREEN_HEIGHT,
-            np.clip(dx / VELOCITY_SCALE, -1, 1),  # a wrap past the screen's edge is not a leap
-            np.clip(obj.dy / VELOCITY_SCALE, -1, 1),
+            min(max(dx / VELOCITY_SCALE, -1.0), 1.0),
+            min(max(dy / VELOCITY_SCALE, -1.0), 1.0),
             _facing(getattr(obj, "orientation", None)),
         )
-    return out
+    return rows.reshape(-1)
 
 
 def _facing(orientation) -> float:
