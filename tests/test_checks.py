@@ -20,7 +20,12 @@ def codes(text: str, environments=None) -> list[str]:
     return [d.code for d in result.diagnostics if d.code != "E108"]
 
 
-NEURAL_ONLY = {"minigrid_doorkey_flat.pl", "minigrid_unlockpickup_flat.pl"}  # no rules: flat PPO
+NEURAL_ONLY = {  # no rules: flat PPO
+    "minigrid_doorkey_flat.pl",
+    "minigrid_unlockpickup_flat.pl",
+    "freeway_flat.pl",
+    "seaquest_flat.pl",
+}
 
 
 def test_shipped_rules_are_clean() -> None:
