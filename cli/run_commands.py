@@ -229,7 +229,12 @@ def distill(
 def plot(
     run_dirs: Annotated[
         list[Path],
-        typer.Argument(exists=True, file_okay=False, metavar="RUN_DIR...", help="Run directories."),
+        typer.Argument(
+            exists=True,
+            file_okay=False,
+            metavar="RUN_DIR...",
+            help="Run directories, or sweep directories (each variant's seeds make one band).",
+        ),
     ],
     output: Annotated[
         Path, typer.Option("-o", "--output", metavar="DIR", help="Folder for the PNG files.")

@@ -237,6 +237,25 @@ def _has_goal(agent, option: str) -> bool:
     return any(o.name == option and o.has_goal for o in agent.spec.options)
 
 
+def _with_sweeps(directories: list[Path], skipped: list[str]) -> list[tuple[Path, str | None]]:
+    """Run directories, a sweep directory standing for its finished trials, labelled by
+    variant so that its seeds draw one band."""
+    from nudge_dsl.training.sweep import SWEEP_FILE, TRIALS_DIR, open_sweep
+
+    found: list[tuple[Path, str | None]] = []
+    for directory in directories:
+        if not (directory / SWEEP_FILE).is_file():
+            found.append((directory, None))
+            continue
+        _, records = open_sweep(directory)
+        for record in records:
+            if record.state == "done":
+                found.append((directory / TRIALS_DIR / record.trial, record.variant))
+            else:
+                skipped.append(f"{record.trial}: {record.state}, not plotted")
+    return found
+
+
 def plot_runs(directories: list[Path], out: Path, checkpoint: str = "best", seed: int = 0):
     """Every figure for these runs into `out`; returns the files written and what was skipped."""
     from nudge_dsl.training.session import open_run
@@ -247,9 +266,10 @@ def plot_runs(directories: list[Path], out: Path, checkpoint: str = "best", seed
     except OSError as error:
         raise PlotError(f"cannot write plots into {out}: {error.strerror}") from None
     runs, written, skipped = [], [], []
-    for directory in directories:
+    for directory, label in _with_sweeps(directories, skipped):
         session = open_run(directory, checkpoint)
-        metrics = read_metrics(directory, f"{session.rule_file.stem} ({session.config.meta})")
+        label = label or f"{session.rule_file.stem} ({session.config.meta})"
+        metrics = read_metrics(directory, label)
         runs.append(metrics)
         agent, name = session.trainer.agent, directory.name
         options = [o.name for o in agent.spec.options]

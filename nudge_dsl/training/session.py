@@ -158,8 +158,18 @@ def build(
     return Session(directory, rule_file, config, trainer, keywords, program)
 
 
-def create(rule_file: Path, config: TrainConfig, out: Path | None, env_overrides=None) -> Session:
-    name = f"{rule_file.stem}-{config.meta}-seed{config.seed}-{time.strftime('%Y%m%d-%H%M%S')}"
+def create(
+    rule_file: Path,
+    config: TrainConfig,
+    out: Path | None,
+    env_overrides=None,
+    name: str | None = None,
+) -> Session:
+    """A new run directory `out/name` (by default named after the rule file, meta, seed
+    and time), filled and checkpointed before any training."""
+    name = name or (
+        f"{rule_file.stem}-{config.meta}-seed{config.seed}-{time.strftime('%Y%m%d-%H%M%S')}"
+    )
     directory = (out or Path("runs")) / name
     session = build(rule_file, config, directory, env_overrides)  # bad input leaves no directory
     session.trainer.start(config.seed)
@@ -269,6 +279,15 @@ def resume(directory: Path, total_steps: int | None = None, threads: int | None 
     load_checkpoint(session, latest)
     _trim_metrics(directory / "metrics.csv", session.trainer.update)
     return session
+
+
+def metric_rows(directory: Path) -> list[dict]:
+    """A run's metrics.csv as rows of numbers (NaN where a figure is undefined)."""
+    rows = []
+    for row in _logged_rows(directory / "metrics.csv"):
+        row.pop("__line__")
+        rows.append({key: float(value) if value else math.nan for key, value in row.items()})
+    return rows
 
 
 def _logged_rows(path: Path, upto: int | None = None) -> list[dict]:

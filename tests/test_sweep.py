@@ -1,0 +1,181 @@
+"""`nudge sweep`: the sweep file, trials as run directories on both backends, failures that
+leave the others going, resume after a killed Ray worker (bit for bit), and the report.
+
+The Ray tests skip, saying why, only where Ray is not installed (the [ray] extra, in dev).
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from nudge_dsl.cli.app import app
+from nudge_dsl.training.config import ConfigError
+from nudge_dsl.training.sweep import create_sweep, open_sweep, read_records, run_sweep
+from nudge_dsl.training.sweep_spec import read_sweep
+
+ROOT = Path(__file__).resolve().parent.parent
+HAS_RAY = importlib.util.find_spec("ray") is not None
+RAY = pytest.mark.skipif(not HAS_RAY, reason="Ray is the [ray] extra: pip install -e '.[ray]'")
+runner = CliRunner()
+TINY = """
+rules = ["{root}/rules/meetingroom.pl", "{root}/rules/meetingroom_flat.pl"]
+seeds = [0, 1]
+steps = {steps}
+eval_episodes = 8
+
+[set]
+num_envs = 8
+eval_episodes = 4
+evaluations = 2
+checkpoint_every = 1
+"""
+
+
+def sweep_file(tmp_path: Path, steps: int = 1024, text: str = TINY) -> Path:
+    path = tmp_path / "tiny.toml"
+    path.write_text(text.format(root=ROOT, steps=steps), encoding="utf-8")
+    return path
+
+
+def finals(directory: Path) -> dict[str, list[dict]]:
+    """Each trial's metrics.csv rows without the timing column, and its evaluation."""
+    found = {}
+    for trial in sorted((directory / "trials").iterdir()):
+        with (trial / "metrics.csv").open(encoding="utf-8", newline="") as handle:
+            rows = [
+                {k: v for k, v in r.items() if k != "steps_per_s"} for r in csv.DictReader(handle)
+            ]
+        evaluation = json.loads((trial / "evaluation.json").read_text())["evaluation"]
+        found[trial.name] = [*rows, evaluation]
+    return found
+
+
+def test_the_sweep_file_makes_the_cross_product_and_listed_variants(tmp_path: Path) -> None:
+    text = TINY + '\n[grid]\n"option.entropy" = [0.01, 0.03]\n\n[[variant]]\nname = "neural flat"\n'
+    text += 'rule = "{root}/rules/meetingroom_flat.pl"\nset = {{ meta = "neural" }}\n'
+    spec = read_sweep(sweep_file(tmp_path, text=text))
+    names = [v.name for v in spec.variants]
+    assert names == [
+        "neural flat",
+        "meetingroom option.entropy=0.01",
+        "meetingroom option.entropy=0.03",
+        "meetingroom_flat option.entropy=0.01",
+        "meetingroom_flat option.entropy=0.03",
+    ]
+    assert ("meta", "neural") in spec.variants[0].settings
+    assert ("num_envs", 8) in spec.variants[0].settings  # [set] is shared
+    trials = spec.trials()
+    assert len(trials) == 10 and trials[3].name == "003-meetingroom_option.entropy=0.01-seed1"
+    again = tmp_path / "again.toml"
+    again.write_text(spec.to_toml(), encoding="utf-8")
+    assert read_sweep(again) == spec  # the resolved sweep reads back the same
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ('rules = ["nowhere.pl"]\n', "no rule file"),
+        ('rulez = ["x.pl"]\n', "unknown key `rulez`"),
+        ('rules = ["{root}/rules/meetingroom.pl"]\n[grid]\nseed = 3\n', "non-empty list"),
+        ('rules = ["{root}/rules/meetingroom.pl"]\nseeds = [-1]\n', "whole numbers"),
+        ('rules = ["{root}/rules/meetingroom.pl"]\n[set]\nentropyy = 1\n', "unknown setting"),
+        ("steps = 10\n", "no trials"),
+    ],
+)
+def test_a_bad_sweep_file_names_what_is_wrong(tmp_path: Path, text: str, message: str) -> None:
+    with pytest.raises(ConfigError, match=message):
+        read_sweep(sweep_file(tmp_path, text=text))
+
+
+def test_a_serial_sweep_runs_every_trial_and_reports_it(tmp_path: Path) -> None:
+    directory = create_sweep(sweep_file(tmp_path), tmp_path / "out")
+    records = run_sweep(directory, backend="serial")
+    assert [r.state for r in records] == ["done"] * 4
+    assert read_records(directory) == records
+    run = directory / "trials" / records[0].trial
+    assert (run / "checkpoints" / "best.pt").is_file() and (run / "config.toml").is_file()
+    result = runner.invoke(app, ["sweep", "report", str(directory), "--format", "json"])
+    assert result.exit_code == 0, result.output
+    rows = json.loads(result.output)
+    assert [r["variant"] for r in rows] == ["meetingroom", "meetingroom_flat"]
+    evaluations = [json.loads((directory / "trials" / r.trial / "evaluation.json").read_text())
+                   for r in records[:2]]  # fmt: skip
+    successes = [e["evaluation"]["success_rate"] for e in evaluations]
+    assert rows[0]["per_seed_success"] == successes
+    assert rows[0]["success"] == pytest.approx(sum(successes) / 2)
+    markdown = runner.invoke(app, ["sweep", "report", str(directory), "--format", "markdown"])
+    assert markdown.output.splitlines()[0].startswith("| variant | done |")
+    assert "| meetingroom | 2/2 |" in markdown.output
+    again = run_sweep(directory, backend="serial")  # nothing left to do
+    assert again == records
+
+
+def test_a_failing_trial_is_recorded_and_the_others_go_on(tmp_path: Path) -> None:
+    rule = tmp_path / "broken.pl"
+    rule.write_text((ROOT / "rules" / "meetingroom_flat.pl").read_text(), encoding="utf-8")
+    text = TINY.replace('"{root}/rules/meetingroom_flat.pl"', f'"{rule}"')
+    directory = create_sweep(sweep_file(tmp_path, text=text), tmp_path / "out")
+    rule.write_text(":- env meetingroom.\n:- type agent = [agent].\n", encoding="utf-8")
+    result = runner.invoke(app, ["sweep", "--resume", str(directory), "--backend", "serial"])
+    assert result.exit_code == 1
+    records = read_records(directory)
+    assert [r.state for r in records] == ["done", "done", "failed", "failed"]
+    assert "SessionError" in records[2].error and "broken.pl" in records[2].error
+    rule.write_text((ROOT / "rules" / "meetingroom_flat.pl").read_text(), encoding="utf-8")
+    result = runner.invoke(app, ["sweep", "--resume", str(directory), "--backend", "serial"])
+    assert result.exit_code == 0, result.output
+    assert [r.state for r in read_records(directory)] == ["done"] * 4
+
+
+@RAY
+def test_a_ray_sweep_gives_what_a_serial_one_gives(tmp_path: Path) -> None:
+    path = sweep_file(tmp_path)
+    on_ray = create_sweep(path, tmp_path / "ray")
+    result = runner.invoke(app, ["sweep", "--resume", str(on_ray), "--cpus-per-trial", "1"])
+    assert result.exit_code == 0, result.output
+    assert result.output.count(" done: success") == 4
+    serial = create_sweep(path, tmp_path / "serial")
+    run_sweep(serial, backend="serial")
+    assert finals(on_ray) == finals(serial)
+
+
+@RAY
+def test_a_killed_ray_worker_is_resumed_bit_for_bit(tmp_path: Path) -> None:
+    one_variant = TINY.replace(', "{root}/rules/meetingroom_flat.pl"', "")
+    path = sweep_file(tmp_path, steps=6144, text=one_variant)
+    directory = create_sweep(path, tmp_path / "killed")
+    command = [sys.executable, "-m", "nudge_dsl.cli", "sweep", "--resume", str(directory)]
+    driver = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    metrics = directory / "trials" / "000-meetingroom-seed0" / "metrics.csv"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:  # mid-trial: some updates logged, not all 12
+        if metrics.is_file() and 3 <= len(metrics.read_text().splitlines()) <= 8:
+            break
+        time.sleep(0.05)
+    workers = subprocess.run(["pgrep", "-f", "ray::_trial_task"], capture_output=True, text=True)
+    pids = [int(p) for p in workers.stdout.split()]
+    assert pids, "no Ray worker running a trial was found"
+    for pid in pids:
+        os.kill(pid, signal.SIGKILL)
+    output, _ = driver.communicate(timeout=300)
+    assert driver.returncode == 1, output
+    states = [r.state for r in read_records(directory)]
+    assert "failed" in states, output
+    result = runner.invoke(app, ["sweep", "--resume", str(directory)])
+    assert result.exit_code == 0, result.output
+    _, records = open_sweep(directory)
+    assert all(r.state == "done" for r in records)
+    straight = create_sweep(path, tmp_path / "straight")
+    run_sweep(straight, backend="serial")
+    assert finals(directory) == finals(straight)
