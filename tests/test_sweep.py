@@ -76,7 +76,7 @@ def test_the_sweep_file_makes_the_cross_product_and_listed_variants(tmp_path: Pa
     assert ("meta", "neural") in spec.variants[0].settings
     assert ("num_envs", 8) in spec.variants[0].settings  # [set] is shared
     trials = spec.trials()
-    assert len(trials) == 10 and trials[3].name == "003-meetingroom_option.entropy=0.01-seed1"
+    assert len(trials) == 10 and trials[3].name == "003-meetingroom-option.entropy=0.01-seed1"
     again = tmp_path / "again.toml"
     again.write_text(spec.to_toml(), encoding="utf-8")
     assert read_sweep(again) == spec  # the resolved sweep reads back the same
@@ -179,3 +179,19 @@ def test_a_killed_ray_worker_is_resumed_bit_for_bit(tmp_path: Path) -> None:
     straight = create_sweep(path, tmp_path / "straight")
     run_sweep(straight, backend="serial")
     assert finals(directory) == finals(straight)
+
+
+def test_without_ray_the_sweep_says_how_to_install_it(tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.setitem(sys.modules, "ray", None)  # `import ray` fails as if not installed
+    directory = create_sweep(sweep_file(tmp_path), tmp_path / "out")
+    result = runner.invoke(app, ["sweep", "--resume", str(directory)])
+    assert result.exit_code == 1
+    assert "pip install 'nudge-dsl[ray]', or use --backend serial" in result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+
+
+def test_a_report_of_a_folder_that_is_no_sweep_says_so(tmp_path: Path) -> None:
+    result = runner.invoke(app, ["sweep", "report", str(tmp_path)])
+    assert result.exit_code == 1 and "not a sweep directory" in result.output
+    result = runner.invoke(app, ["sweep", "report"])
+    assert result.exit_code == 2 and "give the sweep directory" in result.output

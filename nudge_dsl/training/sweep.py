@@ -53,9 +53,10 @@ class TrialRecord:
     wall_s: float = float("nan")
 
 
-def create_sweep(sweep_file: Path, out: Path) -> Path:
-    """A new sweep directory under `out` for the sweep file, its trials all pending."""
-    spec = read_sweep(sweep_file)
+def create_sweep(sweep_file: Path, out: Path, spec: SweepSpec | None = None) -> Path:
+    """A new sweep directory under `out` for the sweep file (or `spec`, a sweep made from
+    it), its trials all pending."""
+    spec = spec or read_sweep(sweep_file)
     directory = out / f"{sweep_file.stem}-{time.strftime('%Y%m%d-%H%M%S')}"
     try:
         (directory / TRIALS_DIR).mkdir(parents=True, exist_ok=False)

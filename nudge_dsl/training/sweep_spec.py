@@ -41,7 +41,7 @@ class Variant:
     @property
     def slug(self) -> str:
         """A folder-safe form of the name."""
-        return re.sub(r"[^A-Za-z0-9.=-]+", "_", self.name).strip("_")
+        return re.sub(r"[^\w.=]+", "-", self.name).strip("-") or "variant"
 
 
 @dataclass(frozen=True)
