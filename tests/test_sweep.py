@@ -195,3 +195,17 @@ def test_a_report_of_a_folder_that_is_no_sweep_says_so(tmp_path: Path) -> None:
     assert result.exit_code == 1 and "not a sweep directory" in result.output
     result = runner.invoke(app, ["sweep", "report"])
     assert result.exit_code == 2 and "give the sweep directory" in result.output
+
+
+def test_the_report_reproduces_the_equal_budget_table_of_results_md() -> None:
+    """tests/golden/sweep/equal_budget holds that sweep's sweep.toml, trials.csv and each
+    trial's evaluation.json (not the checkpoints); the report must print the table as
+    docs/results.md shows it."""
+    directory = ROOT / "tests" / "golden" / "sweep" / "equal_budget"
+    result = runner.invoke(app, ["sweep", "report", str(directory), "--format", "markdown"])
+    assert result.exit_code == 0, result.output
+    results = (ROOT / "docs" / "results.md").read_text(encoding="utf-8")
+    assert result.output in results
+    assert (
+        "| ω-NUDGE, options from scratch | 3/3 | 87.0% / 80.0% / 80.5% | 82.5% ± 4.4% |" in results
+    )
