@@ -95,7 +95,7 @@ def sweep(
 
 def _show(record) -> None:
     detail = f": {record.error}" if record.error else ""
-    if record.state == "done":
+    if record.state == "done" and record.success == record.success:  # NaN: not evaluated
         detail = f": success {record.success:.1%}, return {record.mean_return:.3f}"
     typer.echo(f"{record.trial} {record.state}{detail}")
 

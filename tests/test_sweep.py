@@ -172,6 +172,8 @@ def test_a_killed_ray_worker_is_resumed_bit_for_bit(tmp_path: Path) -> None:
     assert driver.returncode == 1, output
     states = [r.state for r in read_records(directory)]
     assert "failed" in states, output
+    errors = [r.error for r in read_records(directory) if r.state == "failed"]
+    assert all(e and "\n" not in e and "\x1b" not in e for e in errors), errors
     result = runner.invoke(app, ["sweep", "--resume", str(directory)])
     assert result.exit_code == 0, result.output
     _, records = open_sweep(directory)
@@ -209,3 +211,31 @@ def test_the_report_reproduces_the_equal_budget_table_of_results_md() -> None:
     assert (
         "| ω-NUDGE, options from scratch | 3/3 | 87.0% / 80.0% / 80.5% | 82.5% ± 4.4% |" in results
     )
+
+
+def test_a_variant_may_override_a_shared_setting_and_names_may_hold_anything(
+    tmp_path: Path,
+) -> None:
+    text = TINY + '\n[[variant]]\nname = "tab\\there \\"quoted\\""\n'
+    text += 'rule = "{root}/rules/meetingroom_flat.pl"\nset = {{ num_envs = 16 }}\n'
+    spec = read_sweep(sweep_file(tmp_path, text=text))
+    listed = spec.variants[0]
+    assert listed.name == 'tab\there "quoted"'
+    assert dict(listed.settings)["num_envs"] == 16 and len(dict(listed.settings)) == 4
+    directory = create_sweep(sweep_file(tmp_path, text=text), tmp_path / "out")
+    assert open_sweep(directory)[0] == spec  # the resolved file reads back
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        ("[grid]\nseed = [1, 2]\n", "the sweep sets `seed` itself; write `seeds"),
+        ("total_steps = 5\n", "the sweep sets `total_steps` itself; write `steps = N`"),
+    ],
+)
+def test_settings_the_sweep_owns_are_refused(tmp_path: Path, extra: str, message: str) -> None:
+    text = TINY.replace("[set]\n", "[set]\n" + extra) if extra.startswith("total") else TINY + extra
+    with pytest.raises(ConfigError, match=message):
+        read_sweep(sweep_file(tmp_path, text=text))
+    with pytest.raises(ConfigError, match="lists a seed twice"):
+        read_sweep(sweep_file(tmp_path, text=TINY.replace("seeds = [0, 1]", "seeds = [0, 0]")))

@@ -247,7 +247,7 @@ def _with_sweeps(directories: list[Path], skipped: list[str]) -> list[tuple[Path
         if not (directory / SWEEP_FILE).is_file():
             found.append((directory, None))
             continue
-        _, records = open_sweep(directory)
+        _, records = open_sweep(directory, check_files=False)
         for record in records:
             if record.state == "done":
                 found.append((directory / TRIALS_DIR / record.trial, record.variant))

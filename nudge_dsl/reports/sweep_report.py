@@ -1,6 +1,7 @@
 """`nudge sweep report`: one row per variant, over its seeds, from the trials'
-evaluation.json files: success and return as mean ± 95% interval (1.96 · s / √n), steps/s,
-and each option's mean execution length."""
+evaluation.json files: success and return as mean ± 1.96 standard errors (1.96 · s / √n,
+the normal approximation results.md uses; with 3 seeds Student's t would widen it 2.2×),
+steps/s, and each option's mean execution length."""
 
 from __future__ import annotations
 
@@ -32,7 +33,7 @@ class VariantSummary:
 
 
 def summarise(directory: Path) -> list[VariantSummary]:
-    spec, records = open_sweep(directory)
+    spec, records = open_sweep(directory, check_files=False)
     summaries = []
     for variant in spec.variants:
         results = []
@@ -102,8 +103,8 @@ HEADER = [
     "variant",
     "done",
     "success per seed",
-    "success ± 95%",
-    "return ± 95%",
+    "success ± 1.96 SE",
+    "return ± 1.96 SE",
     "steps/s",
     "option lengths",
 ]

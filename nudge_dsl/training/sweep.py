@@ -13,12 +13,15 @@ import csv
 import io
 import json
 import os
+import re
 import shutil
 import time
 import traceback
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
+
+import tomllib
 
 from ..errors import UserError
 from .sweep_spec import SweepSpec, Trial, read_sweep
@@ -57,6 +60,10 @@ def create_sweep(sweep_file: Path, out: Path, spec: SweepSpec | None = None) -> 
     """A new sweep directory under `out` for the sweep file (or `spec`, a sweep made from
     it), its trials all pending."""
     spec = spec or read_sweep(sweep_file)
+    try:
+        tomllib.loads(spec.to_toml())  # what --resume reads back must parse
+    except tomllib.TOMLDecodeError as error:
+        raise SweepError(f"{sweep_file}: the resolved sweep is not TOML: {error}") from None
     directory = out / f"{sweep_file.stem}-{time.strftime('%Y%m%d-%H%M%S')}"
     try:
         (directory / TRIALS_DIR).mkdir(parents=True, exist_ok=False)
@@ -67,10 +74,11 @@ def create_sweep(sweep_file: Path, out: Path, spec: SweepSpec | None = None) -> 
     return directory
 
 
-def open_sweep(directory: Path) -> tuple[SweepSpec, list[TrialRecord]]:
+def open_sweep(directory: Path, check_files: bool = True) -> tuple[SweepSpec, list[TrialRecord]]:
+    """The sweep and its trials' records; `check_files=False` to read a moved sweep."""
     if not (directory / SWEEP_FILE).is_file():
         raise SweepError(f"{directory}: not a sweep directory (no {SWEEP_FILE})")
-    spec = read_sweep(directory / SWEEP_FILE)
+    spec = read_sweep(directory / SWEEP_FILE, check_files)
     known = {r.trial: r for r in read_records(directory)}
     records = [known.get(t.name, _record(directory, t)) for t in spec.trials()]
     return spec, records
@@ -159,11 +167,14 @@ def _run_ray(directory, spec, todo, by_name, update, address, cpus) -> None:
     except ImportError:
         raise SweepError(RAY_HINT) from None
     if not ray.is_initialized():
-        ray.init(address=address, include_dashboard=False, log_to_driver=False)
+        try:
+            ray.init(address=address, include_dashboard=False, log_to_driver=False)
+        except (ConnectionError, RuntimeError, ValueError) as error:
+            raise SweepError(f"cannot start or join Ray at {address or 'local'}: {error}") from None
     task = ray.remote(num_cpus=cpus, max_retries=0)(_trial_task)
     pending = {}
-    for trial in todo:
-        pending[task.remote(str(directory), trial)] = trial
+    for trial in todo:  # an absolute path: workers do not share the driver's folder
+        pending[task.remote(str(directory.resolve()), trial)] = trial
         update(replace(by_name[trial.name], state="running", error=""))
     try:
         while pending:
@@ -205,9 +216,12 @@ def _done(record: TrialRecord, result: dict) -> TrialRecord:
 
 
 def _failed(record: TrialRecord, error: BaseException) -> TrialRecord:
+    cause = getattr(error, "cause", None)  # a Ray task's error wraps the trial's own
+    if isinstance(cause, BaseException):
+        error = cause
     lines = traceback.format_exception_only(type(error), error)
-    message = " ".join(line.strip() for line in lines if line.strip())
-    return replace(record, state="failed", error=message[:500])
+    message = re.sub(r"\x1b\[[0-9;]*m", "", " ".join(lines))  # no terminal colours
+    return replace(record, state="failed", error=" ".join(message.split())[:500])
 
 
 def write_records(directory: Path, records: list[TrialRecord]) -> None:

@@ -29,6 +29,7 @@ from pathlib import Path
 from .config import ConfigError, load, read_toml, toml_value
 
 KEYS = ("rules", "seeds", "steps", "eval_episodes", "set", "grid", "variant")
+OWN = {"seed": "seeds = [...]", "total_steps": "steps = N"}  # settings the sweep sets itself
 SCALAR = (bool, int, float, str)
 
 
@@ -85,8 +86,9 @@ class SweepSpec:
         return "\n".join(lines) + "\n"
 
 
-def read_sweep(path: Path) -> SweepSpec:
-    """The sweep file at `path`; ConfigError naming the file and the key at fault."""
+def read_sweep(path: Path, check_files: bool = True) -> SweepSpec:
+    """The sweep file at `path`; ConfigError naming the file and the key at fault. With
+    `check_files=False` the rule files need not exist (reading a moved sweep's results)."""
     data = read_toml(path)
     where = str(path)
     unknown = sorted(set(data) - set(KEYS))
@@ -97,10 +99,11 @@ def read_sweep(path: Path) -> SweepSpec:
     base = path.resolve().parent
     shared = _settings(data.get("set", {}), f"{where}: [set]")
     variants = [
-        _listed_variant(entry, base, shared, f"{where}: [[variant]] {i + 1}")
+        _listed_variant(entry, base, shared, f"{where}: [[variant]] {i + 1}", check_files)
         for i, entry in enumerate(_list(data.get("variant", []), f"{where}: [[variant]]"))
     ]
-    rules = [_rule_path(r, base, f"{where}: rules") for r in _list(data.get("rules", []), where)]
+    listed = _list(data.get("rules", []), where)
+    rules = [_rule_path(r, base, f"{where}: rules", check_files) for r in listed]
     grid = data.get("grid", {})
     if not isinstance(grid, dict):
         raise ConfigError(f"{where}: [grid] is a table of setting = [values]")
@@ -108,11 +111,12 @@ def read_sweep(path: Path) -> SweepSpec:
     for key, values in grid.items():
         if not isinstance(values, list) or not values or not all(_scalar(v) for v in values):
             raise ConfigError(f'{where}: [grid] "{key}" takes a non-empty list of values')
+        _not_own(key, f'{where}: [grid] "{key}"')
         choices.append([(key, value) for value in values])
     for rule_file in rules:
         for combination in itertools.product(*choices):
             name = " ".join([rule_file.stem, *(f"{k}={v}" for k, v in combination)])
-            variants.append(Variant(name, rule_file, shared + tuple(combination)))
+            variants.append(Variant(name, rule_file, _merged(shared, combination)))
     if not variants:
         raise ConfigError(f"{where}: no trials; give `rules = [...]` or [[variant]] tables")
     names = [v.name for v in variants]
@@ -124,6 +128,8 @@ def read_sweep(path: Path) -> SweepSpec:
         isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds
     ):
         raise ConfigError(f"{where}: seeds takes a list of whole numbers ≥ 0, e.g. [0, 1, 2]")
+    if len(set(seeds)) != len(seeds):
+        raise ConfigError(f"{where}: seeds lists a seed twice; each trial needs its own")
     spec = SweepSpec(
         tuple(variants),
         tuple(seeds),
@@ -132,32 +138,33 @@ def read_sweep(path: Path) -> SweepSpec:
     )
     for variant in spec.variants:  # a bad setting stops the sweep before any trial runs
         try:
-            load(None, dict(variant.settings), total_steps=spec.steps)
+            load(None, dict(variant.settings), total_steps=spec.steps, seed=max(spec.seeds))
         except ConfigError as error:
             raise ConfigError(f"{where}: variant `{variant.name}`: {error}") from None
     return spec
 
 
-def _listed_variant(entry, base: Path, shared, where: str) -> Variant:
+def _listed_variant(entry, base: Path, shared, where: str, check_files: bool) -> Variant:
     if not isinstance(entry, dict) or "rule" not in entry:
         raise ConfigError(f'{where}: needs `rule = "FILE.pl"` (and may give `name`, `set`)')
     extra = sorted(set(entry) - {"name", "rule", "set"})
     if extra:
         raise ConfigError(f"{where}: unknown key `{extra[0]}`; a variant has name, rule, set")
-    rule_file = _rule_path(entry["rule"], base, f"{where}: rule")
-    settings = shared + _settings(entry.get("set", {}), f"{where}: set")
-    default = " ".join([rule_file.stem, *(f"{k}={v}" for k, v in settings[len(shared) :])])
+    rule_file = _rule_path(entry["rule"], base, f"{where}: rule", check_files)
+    own = _settings(entry.get("set", {}), f"{where}: set")
+    settings = _merged(shared, own)
+    default = " ".join([rule_file.stem, *(f"{k}={v}" for k, v in own)])
     name = entry.get("name", default)
     if not isinstance(name, str) or not name.strip():
         raise ConfigError(f"{where}: `name` takes a non-empty string")
     return Variant(name, rule_file, settings)
 
 
-def _rule_path(value, base: Path, where: str) -> Path:
+def _rule_path(value, base: Path, where: str, check_files: bool = True) -> Path:
     if not isinstance(value, str):
         raise ConfigError(f'{where}: a rule file is a string, e.g. "rules/meetingroom.pl"')
     path = (base / value).resolve()
-    if not path.is_file():
+    if check_files and not path.is_file():
         raise ConfigError(f"{where}: no rule file {path}")
     return path
 
@@ -174,7 +181,21 @@ def _settings(table, where: str) -> tuple[tuple[str, object], ...]:
     bad = [key for key, value in flat if not _scalar(value)]
     if bad:
         raise ConfigError(f"{where}: `{bad[0]}` takes a number, a string or true/false")
+    for key, _ in flat:
+        _not_own(key, f"{where}: `{key}`")
     return tuple(flat)
+
+
+def _not_own(key: str, where: str) -> None:
+    if key in OWN:
+        raise ConfigError(f"{where}: the sweep sets `{key}` itself; write `{OWN[key]}`")
+
+
+def _merged(shared, own) -> tuple[tuple[str, object], ...]:
+    """Shared settings, then the variant's own: a key given again takes the later value."""
+    merged = dict(shared)
+    merged.update(own)
+    return tuple(merged.items())
 
 
 def _list(value, where: str) -> list:
