@@ -239,3 +239,30 @@ def test_settings_the_sweep_owns_are_refused(tmp_path: Path, extra: str, message
         read_sweep(sweep_file(tmp_path, text=text))
     with pytest.raises(ConfigError, match="lists a seed twice"):
         read_sweep(sweep_file(tmp_path, text=TINY.replace("seeds = [0, 1]", "seeds = [0, 0]")))
+
+
+def test_ctrl_c_marks_the_running_trial_interrupted_and_resume_finishes_it_exactly(
+    tmp_path: Path,
+) -> None:
+    one_trial = TINY.replace(', "{root}/rules/meetingroom_flat.pl"', "").replace("[0, 1]", "[0]")
+    path = sweep_file(tmp_path, steps=6144, text=one_trial)
+    directory = create_sweep(path, tmp_path / "stopped")
+    command = [sys.executable, "-m", "nudge_dsl.cli", "sweep", "--resume", str(directory)]
+    command += ["--backend", "serial"]
+    driver = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    metrics = directory / "trials" / "000-meetingroom-seed0" / "metrics.csv"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        if metrics.is_file() and 3 <= len(metrics.read_text().splitlines()) <= 8:
+            break
+        time.sleep(0.05)
+    driver.send_signal(signal.SIGINT)
+    output, _ = driver.communicate(timeout=120)
+    assert driver.returncode == 1 and "nudge sweep --resume" in output, output
+    assert "Traceback" not in output, output
+    assert [r.state for r in read_records(directory)] == ["interrupted"]
+    result = runner.invoke(app, ["sweep", "--resume", str(directory), "--backend", "serial"])
+    assert result.exit_code == 0, result.output
+    straight = create_sweep(path, tmp_path / "straight")
+    run_sweep(straight, backend="serial")
+    assert finals(directory) == finals(straight)
