@@ -109,18 +109,18 @@ def test_a_checkpoint_without_its_progress(tmp_path: Path, trained_run: Path) ->
     for name in ("latest.pt", "best.pt"):
         path = run / "checkpoints" / name
         state = torch.load(path, weights_only=True)
-        del state["progress"]
+        del state["trainer"]["progress"]
         torch.save(state, path)
-    fails("eval", run, "--episodes", "2", phrase="has no `progress.steps`")
-    fails("train", "--resume", run, phrase="has no `progress.steps`")
+    fails("eval", run, "--episodes", "2", phrase="has no `trainer.progress.steps`")
+    fails("train", "--resume", run, phrase="has no `trainer.progress.steps`")
 
 
 def test_a_damaged_checkpoint_is_one_line(tmp_path: Path, trained_run: Path) -> None:
     run = copy_of(trained_run, tmp_path)
     latest = run / "checkpoints" / "latest.pt"
     state = torch.load(latest, weights_only=True)
-    del state["rollout"]["obs"]
-    state["progress"]["steps"] = "abc"
+    del state["trainer"]["rollout"]["obs"]
+    state["trainer"]["progress"]["steps"] = "abc"
     torch.save(state, latest)
     fails("train", "--resume", run, phrase="latest.pt is damaged")
     fails("rules", run, "--checkpoint", "latest", phrase="latest.pt is damaged")
@@ -157,7 +157,7 @@ def test_a_resume_with_another_environment_count_says_so(tmp_path: Path) -> None
     sessions.train(run)
     settings = run.directory / "config.toml"
     settings.write_text(settings.read_text().replace("num_envs = 8", "num_envs = 16"))
-    fails("train", "--resume", run.directory, phrase="holds 8 environments and config.toml asks")
+    fails("train", "--resume", run.directory, phrase="holds 8 environments and num_envs is 16")
 
 
 def test_a_full_disk_is_one_line_and_leaves_no_temporary_file(tmp_path: Path, monkeypatch) -> None:
@@ -329,7 +329,7 @@ def test_checkpoints_are_written_by_time_as_well_as_by_updates(tmp_path: Path) -
     with pytest.raises(Killed):
         sessions.train(run, kill_after_two)
     saved = torch.load(run.checkpoints / "latest.pt", weights_only=True)
-    assert saved["progress"]["update"] == 2
+    assert saved["trainer"]["progress"]["update"] == 2
     assert not list(run.checkpoints.glob("*.tmp"))
 
 

@@ -110,7 +110,7 @@ def test_two_level_hierarchy_trains(tmp_path: Path) -> None:
     shares = [rows[-1][f"share_{o}"] for o in ("reach_target", "change_floor")]
     assert abs(sum(shares) - 1) < 1e-9  # each level's shares add up to 1
     resumed = sessions.resume(run.directory, total_steps=3072)
-    assert torch.equal(resumed.trainer.hierarchy.option, run.trainer.hierarchy.option)
+    assert torch.equal(resumed.trainer.levels.option, run.trainer.levels.option)
     assert len(sessions.train(resumed)) == 2
 
 
@@ -157,5 +157,5 @@ def test_resuming_an_environment_without_state_starts_every_level_afresh(tmp_pat
     sessions.train(run)
     resumed = sessions.resume(run.directory, total_steps=3072)
     trainer = resumed.trainer
-    assert trainer.hierarchy.needs.all() and not trainer.resetting.any()
+    assert trainer.levels.needs.all() and not trainer.resetting.any()
     assert not trainer.episode_length.any() and not trainer.arc_length.any()

@@ -183,7 +183,7 @@ def test_best_is_chosen_by_evaluation_on_fresh_episodes(tmp_path: Path) -> None:
     scores = [(r["eval_success"], r["eval_return"]) for r in evaluated]
     assert run.best == max(scores)  # success first, then return
     best = torch.load(run.checkpoints / "best.pt", weights_only=True)
-    assert best["progress"]["update"] == evaluated[scores.index(max(scores))]["update"]
+    assert best["trainer"]["progress"]["update"] == evaluated[scores.index(max(scores))]["update"]
     again = sessions.evaluate_run(sessions.open_run(run.directory), 8, seed=sessions.EVAL_SEED)
     assert (again.success_rate, again.mean_return) == run.best  # the same episodes, the same agent
 
@@ -204,8 +204,8 @@ def test_a_resumed_run_knows_the_best_so_far(tmp_path: Path) -> None:
     evaluation replace best.pt."""
     run = make(META, tmp_path, evaluations=1, eval_episodes=8)  # at update 2 and the end
     sessions.train(run)
-    latest = torch.load(run.checkpoints / "latest.pt", weights_only=True)["progress"]
-    best = torch.load(run.checkpoints / "best.pt", weights_only=True)["progress"]
+    latest = torch.load(run.checkpoints / "latest.pt", weights_only=True)["run"]
+    best = torch.load(run.checkpoints / "best.pt", weights_only=True)["run"]
     assert (latest["best"], latest["best_return"]) == run.best
     assert (best["best"], best["best_return"]) == run.best
     resumed = sessions.resume(run.directory, 4096)
@@ -243,9 +243,9 @@ def test_an_older_checkpoint_still_evaluates_but_does_not_resume(tmp_path: Path)
     run = make(META, tmp_path, total_steps=1024)
     sessions.train(run)
     latest = run.directory / "checkpoints" / "latest.pt"
-    state = torch.load(latest, weights_only=True)
-    state["format"] = 2  # the agent's weights are laid out as in format 2
-    torch.save(state, latest)
+    trainer = torch.load(latest, weights_only=True)["trainer"]
+    older = {"format": 2, "agent": trainer["agent"], "progress": trainer["progress"]}
+    torch.save(older, latest)  # formats 2 and 3 kept the agent at the top, as laid out here
     opened = sessions.open_run(run.directory, checkpoint="latest")
     for mine, saved in zip(parameters(opened), parameters(run), strict=True):
         assert torch.equal(mine, saved)

@@ -8,6 +8,9 @@ level picks an action every step. After each step, on s_{t+1}, each level's opti
 - otherwise by its learned terminator β, drawn only when its child stopped;
 - when the option above it ends (a stop ends every option below), or the episode ends.
 Everything is a tensor over environments; the only loop is over levels.
+
+A flat agent runs as `Flat`, the same interface with one level that ends every step:
+the meta policy's choice is the action, so the trainer has no special case for it.
 """
 
 from __future__ import annotations
@@ -31,6 +34,15 @@ class Step:
 
 
 @dataclass(frozen=True)
+class Outputs:
+    """Every option's nets on a batch of observations."""
+
+    logits: torch.Tensor | None  # (N, K, W): the actors' (None for `Flat`)
+    values: torch.Tensor  # (N, K)
+    betas: torch.Tensor  # (N, K): the terminators' probabilities of stopping
+
+
+@dataclass(frozen=True)
 class Ending:
     """Why each level's option ended after a step, per environment and level (N, D)."""
 
@@ -38,6 +50,9 @@ class Ending:
     goal: torch.Tensor  # bool: its goal holds on s_{t+1}
     timed_out: torch.Tensor  # bool: it ran its `within` steps (and missed its goal)
     learned: torch.Tensor  # bool: its terminator stopped it (no goal, no time-out)
+
+
+STATE = ("option", "local", "needs", "elapsed")  # what a checkpoint keeps of a hierarchy
 
 
 class Hierarchy:
@@ -53,6 +68,26 @@ class Hierarchy:
     @property
     def meta_needed(self) -> torch.Tensor:
         return self.needs[:, 0]
+
+    def outputs(self, obs: torch.Tensor) -> Outputs:
+        return Outputs(*self.agent.option_outputs(self.agent.features(obs)))
+
+    def goals(self, obs: torch.Tensor) -> torch.Tensor | None:
+        """(N, K) bool: the options' goals that hold on `obs`; None without goals."""
+        return self.agent.goals_reached(obs)
+
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        return {name: getattr(self, name).clone() for name in STATE}
+
+    def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
+        for name in STATE:
+            held, value = getattr(self, name), state[name]
+            if value.shape != held.shape or value.dtype != held.dtype:
+                raise ValueError(
+                    f"hierarchy `{name}` holds {tuple(value.shape)} {value.dtype}, "
+                    f"this agent needs {tuple(held.shape)} {held.dtype}"
+                )
+            setattr(self, name, value.clone())
 
     def act(self, meta_choice: torch.Tensor, logits: torch.Tensor, greedy: bool = False) -> Step:
         """Run the levels top-down from the meta choice (taken where `meta_needed`);
@@ -107,3 +142,44 @@ class Hierarchy:
     def restart(self, rows: torch.Tensor) -> None:
         """Every level of `rows` takes a new option at the next step (e.g. after a reset)."""
         self.needs = self.needs | rows[:, None]
+
+
+class Flat:
+    """A flat agent as a hierarchy of one level: the meta policy's choice is the action,
+    and the level ends every step, so the meta policy chooses at every step."""
+
+    def __init__(self, agent: Agent, count: int) -> None:
+        self.agent, self.depth = agent, 1
+        self.meta_needed = torch.ones(count, dtype=torch.bool)
+        self.zeros = torch.zeros(count, 1, dtype=torch.long)
+        self.ended = torch.ones(count, 1, dtype=torch.bool)
+
+    def outputs(self, obs: torch.Tensor) -> Outputs:
+        n = len(obs)
+        return Outputs(None, torch.zeros(n, 1), torch.ones(n, 1))
+
+    def goals(self, obs: torch.Tensor) -> None:
+        return None
+
+    def act(self, meta_choice: torch.Tensor, logits=None, greedy: bool = False) -> Step:
+        action = self.agent.choice_actions[meta_choice]
+        return Step(self.zeros, self.ended, self.zeros, torch.zeros(len(action), 1), action)
+
+    def stop(self, betas, done: torch.Tensor, reached=None) -> Ending:
+        never = torch.zeros_like(self.ended)
+        return Ending(self.ended, never, never, never)
+
+    def restart(self, rows: torch.Tensor) -> None:
+        """Nothing to restart: every step is a new choice."""
+
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        return {}
+
+    def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
+        if state:
+            raise ValueError(f"a flat agent keeps no hierarchy, found {sorted(state)}")
+
+
+def levels(agent: Agent, count: int) -> Hierarchy | Flat:
+    """How the agent's choices reach the environment, for `count` environments."""
+    return Hierarchy(agent, count) if agent.spec.options else Flat(agent, count)

@@ -44,6 +44,11 @@ class LogicPolicy(nn.Module):
         """V0, the valuation atoms: fixed functions of the observation, so rollouts keep them."""
         return self.program.initial_values(obs)
 
+    def input_layout(self, obs: torch.Tensor) -> tuple[tuple[int, ...], torch.dtype]:
+        """The shape of one row of `inputs(obs)` and its dtype, without computing it."""
+        floating = obs.is_floating_point()
+        return (self.program.atoms.size,), obs.dtype if floating else torch.get_default_dtype()
+
     def head_values(self, initial: torch.Tensor) -> torch.Tensor:
         """(B, heads): each head's value, summed over its ground atoms."""
         values = self.program.reason(initial)[:, self.columns]
@@ -67,6 +72,9 @@ class NeuralPolicy(nn.Module):
 
     def inputs(self, obs: torch.Tensor) -> torch.Tensor:
         return obs
+
+    def input_layout(self, obs: torch.Tensor) -> tuple[tuple[int, ...], torch.dtype]:
+        return tuple(obs.shape[1:]), obs.dtype
 
     def log_probs(self, obs: torch.Tensor) -> torch.Tensor:
         return torch.log_softmax(self.actor(obs), dim=1)

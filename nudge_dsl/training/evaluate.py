@@ -18,7 +18,7 @@ import numpy as np
 import torch
 
 from nudge_dsl.runtime.agent import Agent, sample
-from nudge_dsl.runtime.hierarchy import Hierarchy
+from nudge_dsl.runtime.hierarchy import levels
 
 from . import losses
 from .success import successes
@@ -117,18 +117,18 @@ def _ending_shares(counts: np.ndarray, runs: float, option) -> list[float]:
 def _evaluate(agent, env, episodes, seed, greedy, chooser, watch, success_rule) -> Evaluation:
     obs = torch.as_tensor(env.reset(seed=seed)[0])
     n, k = episodes, len(agent.spec.options)
-    hierarchy = Hierarchy(agent, n) if k else None
+    hierarchy = levels(agent, n)
     finished = np.zeros(n, bool)
     success = np.zeros(n, bool)
     returns, lengths, scores = np.zeros(n), np.zeros(n), np.full(n, math.nan)
     choice = torch.zeros(n, dtype=torch.long)  # the meta choice in force
-    flat_needs = torch.ones(n, dtype=torch.bool)
     option_steps, option_runs = np.zeros(max(k, 1)), np.zeros(max(k, 1))
     endings = np.zeros((3, max(k, 1)))  # goal reached, timed out, learned termination
     entropies: list[torch.Tensor] = []
+    outputs = hierarchy.outputs(obs)
     while not finished.all():
         live = ~finished
-        needs = hierarchy.meta_needed if k else flat_needs
+        needs = hierarchy.meta_needed
         deciding = needs & torch.as_tensor(live)
         inputs = agent.meta_inputs(obs)
         log_probs = agent.meta_log_probs(inputs)
@@ -142,14 +142,10 @@ def _evaluate(agent, env, episodes, seed, greedy, chooser, watch, success_rule) 
         else:
             picked = log_probs.argmax(dim=1) if greedy else sample(log_probs)
         choice = torch.where(needs, picked, choice)
-        if k:
-            logits, _, _ = agent.option_outputs(agent.features(obs))
-            step = hierarchy.act(choice, logits, greedy)
-            action, running = step.action, step.option.numpy()
-            np.add.at(option_steps, running[live].ravel(), 1)
-        else:
-            action = agent.choice_actions[choice]
-        obs, reward, terminated, truncated, info = env.step(action.numpy())
+        step = hierarchy.act(choice, outputs.logits, greedy)
+        running = step.option.numpy()
+        np.add.at(option_steps, running[live].ravel(), 1)
+        obs, reward, terminated, truncated, info = env.step(step.action.numpy())
         obs = torch.as_tensor(obs)
         returns += np.where(live, reward, 0.0)
         lengths += live
@@ -158,14 +154,13 @@ def _evaluate(agent, env, episodes, seed, greedy, chooser, watch, success_rule) 
         if "score" in info:
             scores = np.where(live & done, np.asarray(info["score"], float), scores)
         finished |= done
-        if k:
-            _, _, beta = agent.option_outputs(agent.features(obs))
-            ending = hierarchy.stop(beta, torch.as_tensor(done), agent.goals_reached(obs))
-            ended = ending.ended.numpy()
-            counted = live[:, None]
-            np.add.at(option_runs, running[counted & ended], 1)  # executions ended
-            for row, why in enumerate((ending.goal, ending.timed_out, ending.learned)):
-                np.add.at(endings[row], running[counted & why.numpy()], 1)
+        outputs = hierarchy.outputs(obs)  # on s_{t+1}: for its ends now, its picks next
+        ending = hierarchy.stop(outputs.betas, torch.as_tensor(done), hierarchy.goals(obs))
+        ended = ending.ended.numpy()
+        counted = live[:, None]
+        np.add.at(option_runs, running[counted & ended], 1)  # executions ended
+        for row, why in enumerate((ending.goal, ending.timed_out, ending.learned)):
+            np.add.at(endings[row], running[counted & why.numpy()], 1)
     steps = lengths.sum()
     usage = tuple(
         OptionUsage(

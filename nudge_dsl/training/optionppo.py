@@ -4,8 +4,9 @@ Each update: roll out `rollout_length` steps in `num_envs` environments; compute
 targets for the meta policy and GAEO advantages for the options; then `epochs` passes of
 minibatch PPO on the meta policy, every option's intra-option policy (on its own
 decisions only) and every terminator, in one optimiser with a parameter group per role.
-A flat agent (meta policy over actions) is the special case where every step is a
-decision and there are no options.
+A flat agent (meta policy over actions) acts as a hierarchy of one level that ends every
+step (`runtime.hierarchy.Flat`), so collecting has no special case; it has no options to
+learn.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ import torch
 
 from nudge_dsl.errors import UserError
 from nudge_dsl.runtime.agent import Agent, sample
-from nudge_dsl.runtime.hierarchy import Hierarchy
+from nudge_dsl.runtime.hierarchy import Ending, Outputs, Step, levels
 from nudge_dsl.runtime.networks import RunningNorm
 
 from . import advantages, losses
@@ -31,6 +32,16 @@ from .success import successes
 
 class TrainingError(UserError, RuntimeError):
     """Training cannot go on (a NaN loss, say); the message says where and what was kept."""
+
+
+class StateMismatch(ValueError):
+    """A saved state does not fit this trainer's agent (the rule file changed, say)."""
+
+    @property
+    def detail(self) -> str:
+        """The line of torch's message that names what differs."""
+        lines = [line.strip() for line in str(self.args[0]).splitlines() if line.strip()]
+        return lines[1] if len(lines) > 1 else lines[0] if lines else type(self.args[0]).__name__
 
 
 @dataclass
@@ -58,6 +69,65 @@ class Rollout:
     terminated: torch.Tensor
     truncated: torch.Tensor
     valid: torch.Tensor  # (T, N) false for the NEXT_STEP autoreset transition
+
+    @classmethod
+    def empty(
+        cls, steps: int, envs: int, obs: torch.Tensor, meta_input: tuple, depth: int
+    ) -> Rollout:
+        """Buffers for `steps` steps, each written once at its index; `obs` is one step's
+        observations and `meta_input` the (shape, dtype) of one row of the meta policy's input."""
+        shape, input_dtype = meta_input
+        t, n, d = steps, envs, depth
+        long, flag = torch.long, torch.bool
+        return cls(
+            obs=obs.new_empty((t, *obs.shape)),
+            meta_input=torch.empty((t, n, *shape), dtype=input_dtype),
+            next_obs=obs.new_empty((t, *obs.shape)),
+            decision=torch.empty(t, n, dtype=flag),
+            choice=torch.empty(t, n, dtype=long),
+            meta_logp=torch.empty(t, n),
+            meta_value=torch.empty(t + 1, n),
+            option=torch.empty(t, n, d, dtype=long),
+            decided=torch.empty(t, n, d, dtype=flag),
+            option_action=torch.empty(t, n, d, dtype=long),
+            option_logp=torch.empty(t, n, d),
+            option_value=torch.empty(t, n, d),
+            next_option_value=torch.empty(t, n, d),
+            next_beta=torch.empty(t, n, d),
+            option_ended=torch.empty(t, n, d, dtype=flag),
+            goal_reached=torch.empty(t, n, d, dtype=flag),
+            timed_out=torch.empty(t, n, d, dtype=flag),
+            reward=torch.empty(t, n),
+            terminated=torch.empty(t, n, dtype=flag),
+            truncated=torch.empty(t, n, dtype=flag),
+            valid=torch.empty(t, n, dtype=flag),
+        )
+
+
+@dataclass(frozen=True)
+class Acted:
+    """What the agent did at one step."""
+
+    meta_input: torch.Tensor
+    log_probs: torch.Tensor  # (N, choices): the meta policy's, whether or not it chose
+    due: torch.Tensor  # (N,) bool: where the meta policy's choice was due
+    choice: torch.Tensor  # (N,): the meta choice in force
+    taken: Step  # the options' picks and the environment action
+
+
+@dataclass(frozen=True)
+class Transition:
+    """What one `env.step` returned, as tensors; a reset step's transition is not valid."""
+
+    next_obs: torch.Tensor
+    reward: torch.Tensor  # float64, as the environment gave it
+    terminated: torch.Tensor
+    truncated: torch.Tensor
+    succeeded: torch.Tensor
+
+    @property
+    def done(self) -> torch.Tensor:
+        return self.terminated | self.truncated
 
 
 @dataclass
@@ -93,16 +163,14 @@ class OptionPPO:
         self.update = 0
         self.steps = 0
         n = config.num_envs
-        self.rows = torch.arange(n)
         self.obs = None
-        self.hierarchy = Hierarchy(agent, n) if self.options else None
+        self.levels = levels(agent, n)  # the options, or one level of actions when flat
         self.choice = torch.zeros(n, dtype=torch.long)  # the meta choice in force
-        self.needs_decision = torch.ones(n, dtype=torch.bool)
         self.resetting = torch.zeros(n, dtype=torch.bool)
         self.discounted = torch.zeros(n, dtype=torch.float64)
         self.episode_return = np.zeros(n)
         self.episode_length = np.zeros(n, dtype=np.int64)
-        self.arc_length = np.zeros((n, max(agent.spec.depth, 1)), dtype=np.int64)
+        self.arc_length = np.zeros((n, self.levels.depth), dtype=np.int64)
         role = config.option  # per option: bonus, cost per step, extrinsic share (3, K)
         self.goal_rewards = torch.tensor(
             [
@@ -157,129 +225,113 @@ class OptionPPO:
 
     # --- acting -------------------------------------------------------------------------
 
-    @torch.inference_mode()  # acting needs no autograd bookkeeping at all
     def collect(self) -> Rollout:
-        config, agent, hierarchy = self.config, self.agent, self.hierarchy
+        """Roll out `rollout_length` steps of every environment: act, step, record."""
+        config, agent, levels = self.config, self.agent, self.levels
         steps, n = config.rollout_length, config.num_envs
-        record: dict[str, list[torch.Tensor]] = {name: [] for name in Rollout.__dataclass_fields__}
-        outputs = agent.option_outputs(agent.features(self.obs)) if self.options else None
-        every_log_prob, returns = [], []  # per step: the meta policy, discounted returns so far
-        for _ in range(steps):
-            obs = self.obs
-            valid = ~self.resetting
-            meta_input = agent.meta_inputs(obs)
-            meta_log_probs = agent.meta_log_probs(meta_input)
-            sampled = sample(meta_log_probs)
-            every_log_prob.append(meta_log_probs)
-            needed = hierarchy.meta_needed if self.options else self.needs_decision
-            decide = needed & valid
-            choice = torch.where(needed, sampled, self.choice)
-            if self.options:
-                logits, values, _ = outputs
-                step = hierarchy.act(choice, logits)
-                action, running = step.action, step.option
-                record["decided"].append(step.decided)
-                record["option_action"].append(step.local)
-                record["option_logp"].append(step.log_prob)
-                record["option_value"].append(values.gather(1, running))
-            else:
-                action = agent.choice_actions[choice]
-                running = torch.zeros(n, 1, dtype=torch.long)
-                for name in ("option_action", "option_logp", "option_value"):
-                    record[name].append(torch.zeros(n, 1))
-                record["decided"].append(torch.ones(n, 1, dtype=torch.bool))
-            record["meta_logp"].append(meta_log_probs.gather(1, choice[:, None]).squeeze(1))
-            next_obs, reward, terminated, truncated, info = self.env.step(action.numpy())
-            ends = successes(self.success_rule, terminated, truncated, reward, info)
-            succeeded = torch.as_tensor(ends)
-            next_obs = torch.as_tensor(next_obs)
-            terminated = torch.as_tensor(terminated) & valid
-            truncated = torch.as_tensor(truncated) & valid
-            reward = torch.as_tensor(reward, dtype=torch.float64)
-            done = terminated | truncated
-            if self.options:
-                outputs = agent.option_outputs(agent.features(next_obs))
-                _, next_values, next_betas = outputs
-                beta = next_betas.gather(1, running)
-                ending = hierarchy.stop(next_betas, done, agent.goals_reached(next_obs))
-                ended = ending.ended
-                record["next_option_value"].append(next_values.gather(1, running))
-                record["next_beta"].append(beta)
-                record["goal_reached"].append(ending.goal)
-                record["timed_out"].append(ending.timed_out)
-                self._count_endings(valid, running, ending)
-            else:  # flat: every step is a decision
-                ended, beta = torch.ones(n, 1, dtype=torch.bool), torch.ones(n, 1)
-                record["next_option_value"].append(torch.zeros(n, 1))
-                record["next_beta"].append(beta)
-                record["goal_reached"].append(torch.zeros(n, 1, dtype=torch.bool))
-                record["timed_out"].append(torch.zeros(n, 1, dtype=torch.bool))
-            self._count(valid, running, ended, reward, done, succeeded & valid, beta)
-            self.discounted = self.discounted * config.gamma * (~done) + reward
-            returns.append(self.discounted[valid])
-            for name, value in (
-                ("obs", obs),
-                ("meta_input", meta_input),
-                ("next_obs", next_obs),
-                ("decision", decide),
-                ("choice", choice),
-                ("option", running),
-                ("option_ended", ended),
-                ("reward", reward),
-                ("terminated", terminated),
-                ("truncated", truncated),
-                ("valid", valid),
-            ):
-                record[name].append(value)
-            self.choice = choice
-            if self.options:
-                hierarchy.restart(~valid)  # the autoreset step: fresh options next time
-            else:
-                self.needs_decision = ended[:, 0] | ~valid
-            self.resetting = done
-            self.obs = next_obs
-        self.steps += steps * n
-        entropy = losses.entropy(torch.cat(every_log_prob))  # over every step and environment
-        self.stats.meta_entropy.append(float(entropy.mean()))
-        rollout = {name: torch.stack(values) for name, values in record.items() if values}
-        seen = torch.cat([rollout["obs"], self.obs.unsqueeze(0)])  # s_0 … s_T
-        rollout["meta_value"] = agent.meta_value(agent.features(seen))  # the critic, once
-        if config.normalize_rewards:  # one scale for the whole rollout, from every return in it
-            self.reward_norm.update(torch.cat(returns))
-            rollout["reward"] = self.reward_norm.scale(rollout["reward"])
-        rollout["reward"] = rollout["reward"].float()
-        with torch.inference_mode(False):  # normal tensors again: the update differentiates
-            return Rollout(**{name: value.clone() for name, value in rollout.items()})
+        layout = agent.meta.input_layout(self.obs)
+        rollout = Rollout.empty(steps, n, self.obs, layout, levels.depth)
+        rewards = torch.empty(steps, n, dtype=torch.float64)  # as the environments gave them
+        returns = torch.empty(steps, n, dtype=torch.float64)  # discounted, so far
+        meta_log_probs = torch.empty(steps, n, len(agent.spec.choices))
+        with torch.inference_mode():  # no autograd bookkeeping; the buffers stay plain tensors
+            outputs = levels.outputs(self.obs)
+            for step in range(steps):
+                obs, valid = self.obs, ~self.resetting
+                acted = self._act(obs, outputs)
+                moved = self._step(acted.taken.action, valid)
+                following = levels.outputs(moved.next_obs)  # for the ends now, the picks next
+                ending = levels.stop(following.betas, moved.done, levels.goals(moved.next_obs))
+                self._record(rollout, step, obs, valid, acted, moved, outputs, following, ending)
+                self.discounted = self.discounted * config.gamma * ~moved.done + moved.reward
+                meta_log_probs[step], rewards[step] = acted.log_probs, moved.reward
+                returns[step] = self.discounted
+                levels.restart(~valid)  # the autoreset step: fresh options next time
+                self.choice, self.resetting, self.obs = acted.choice, moved.done, moved.next_obs
+                outputs = following
+            self.steps += steps * n
+            entropy = losses.entropy(meta_log_probs.flatten(0, 1))  # every step and env
+            self.stats.meta_entropy.append(float(entropy.mean()))
+            seen = torch.cat([rollout.obs, self.obs.unsqueeze(0)])  # s_0 … s_T
+            rollout.meta_value.copy_(agent.meta_value(agent.features(seen)))  # the critic, once
+            if config.normalize_rewards:  # one scale for the rollout, from all its returns
+                self.reward_norm.update(returns[rollout.valid])
+                rewards = self.reward_norm.scale(rewards)
+            rollout.reward.copy_(rewards)
+        return rollout
 
-    def _count_endings(self, valid, running, ending) -> None:
-        v = valid.numpy()[:, None]
-        running = running.numpy()
+    def _act(self, obs: torch.Tensor, outputs: Outputs) -> Acted:
+        """The meta policy chooses where a choice is due; then every level below it picks."""
+        meta_input = self.agent.meta_inputs(obs)
+        log_probs = self.agent.meta_log_probs(meta_input)
+        due = self.levels.meta_needed
+        choice = torch.where(due, sample(log_probs), self.choice)
+        return Acted(meta_input, log_probs, due, choice, self.levels.act(choice, outputs.logits))
+
+    def _step(self, action: torch.Tensor, valid: torch.Tensor) -> Transition:
+        """Step every environment; ends and rewards of the autoreset step do not count."""
+        next_obs, reward, terminated, truncated, info = self.env.step(action.numpy())
+        succeeded = successes(self.success_rule, terminated, truncated, reward, info)
+        return Transition(
+            torch.as_tensor(next_obs),
+            torch.as_tensor(reward, dtype=torch.float64),
+            torch.as_tensor(terminated) & valid,
+            torch.as_tensor(truncated) & valid,
+            torch.as_tensor(succeeded) & valid,
+        )
+
+    def _record(
+        self, rollout: Rollout, step: int, obs, valid, acted: Acted, moved: Transition,
+        outputs: Outputs, following: Outputs, ending: Ending,
+    ) -> None:  # fmt: skip
+        """Write step `step` of the rollout, and keep the books."""
+        running = acted.taken.option
+        rollout.obs[step] = obs
+        rollout.meta_input[step] = acted.meta_input
+        rollout.next_obs[step] = moved.next_obs
+        rollout.decision[step] = acted.due & valid
+        rollout.choice[step] = acted.choice
+        rollout.meta_logp[step] = acted.log_probs.gather(1, acted.choice[:, None]).squeeze(1)
+        rollout.option[step] = running
+        rollout.decided[step] = acted.taken.decided
+        rollout.option_action[step] = acted.taken.local
+        rollout.option_logp[step] = acted.taken.log_prob
+        rollout.option_value[step] = outputs.values.gather(1, running)
+        rollout.next_option_value[step] = following.values.gather(1, running)
+        rollout.next_beta[step] = following.betas.gather(1, running)
+        rollout.option_ended[step] = ending.ended
+        rollout.goal_reached[step] = ending.goal
+        rollout.timed_out[step] = ending.timed_out
+        rollout.terminated[step] = moved.terminated
+        rollout.truncated[step] = moved.truncated
+        rollout.valid[step] = valid
+        self._count(valid, running, ending, moved, rollout.next_beta[step])
+
+    def _count(self, valid, running, ending, moved: Transition, beta) -> None:
+        """Keep the books of episodes and of every level's option executions."""
+        v, stats = valid.numpy(), self.stats
+        running, ended, beta = running.numpy(), ending.ended.numpy(), beta.numpy()
         for counts, why in (
-            (self.stats.option_goals, ending.goal),
-            (self.stats.option_timeouts, ending.timed_out),
-            (self.stats.option_learned, ending.learned),
+            (stats.option_goals, ending.goal),
+            (stats.option_timeouts, ending.timed_out),
+            (stats.option_learned, ending.learned),
         ):
-            np.add.at(counts, running[why.numpy() & v], 1)
-
-    def _count(self, valid, running, ended, reward, done, succeeded, beta) -> None:
-        v = valid.numpy()
-        self.episode_return += np.where(v, reward.numpy(), 0.0)
+            np.add.at(counts, running[why.numpy() & v[:, None]], 1)
+        self.episode_return += np.where(v, moved.reward.numpy(), 0.0)
         self.episode_length += v
-        if self.options:
-            running, ended, beta = running.numpy(), ended.numpy(), beta.numpy()
-            for level in range(running.shape[1]):
-                c, e = running[:, level], ended[:, level] & v
-                np.add.at(self.stats.option_steps, c[v], 1)
-                np.add.at(self.stats.option_beta, c[v], beta[:, level][v])
-                self.arc_length[:, level] += v
-                np.add.at(self.stats.option_arcs, c[e], 1)
-                np.add.at(self.stats.option_arc_steps, c[e], self.arc_length[e, level])
-                self.arc_length[e, level] = 0
-        finished = done.numpy()
+        for level in range(running.shape[1]):
+            c, e = running[:, level], ended[:, level] & v
+            np.add.at(stats.option_steps, c[v], 1)
+            np.add.at(stats.option_beta, c[v], beta[:, level][v])
+            self.arc_length[:, level] += v
+            np.add.at(stats.option_arcs, c[e], 1)
+            np.add.at(stats.option_arc_steps, c[e], self.arc_length[e, level])
+            self.arc_length[e, level] = 0
+        finished = moved.done.numpy()
         rows = np.flatnonzero(finished)
-        self.stats.returns.extend(self.episode_return[rows].tolist())
-        self.stats.successes.extend(succeeded.numpy()[rows].tolist())
-        self.stats.lengths.extend(self.episode_length[rows].tolist())
+        stats.returns.extend(self.episode_return[rows].tolist())
+        stats.successes.extend(moved.succeeded.numpy()[rows].tolist())
+        stats.lengths.extend(self.episode_length[rows].tolist())
         self.episode_return[finished] = 0
         self.episode_length[finished] = 0
 
@@ -472,6 +524,87 @@ class OptionPPO:
         progress = self.update / self.config.updates
         for group, base in zip(self.optimizer.param_groups, self.base_rates, strict=True):
             group["lr"] = base * 0.5 ** (progress / group["half_life"])
+
+    # --- state ------------------------------------------------------------------------
+
+    def state_dict(self) -> dict:
+        """Everything training needs to go on exactly: weights, optimiser, progress, the
+        environments and episodes in flight, the books since the last report, the RNG.
+        Tensors, numbers and strings only, so `torch.load(weights_only=True)` reads it."""
+        env = getattr(self.env, "unwrapped", self.env)
+        return {
+            "agent": self.agent.state_dict(),
+            "optimizer": self.optimizer.state_dict(),
+            "reward_norm": self.reward_norm.state_dict(),
+            "progress": {"update": self.update, "steps": self.steps},
+            "rollout": {
+                "obs": self.obs,
+                "choice": self.choice,
+                "resetting": self.resetting,
+                "discounted": self.discounted,
+                "episode_return": torch.from_numpy(self.episode_return.copy()),
+                "episode_length": torch.from_numpy(self.episode_length.copy()),
+                "arc_length": torch.from_numpy(self.arc_length.copy()),
+            },
+            "levels": self.levels.state_dict(),
+            "statistics": {
+                name: torch.from_numpy(value.copy()) if isinstance(value, np.ndarray) else value
+                for name, value in vars(self.stats).items()
+            },
+            "env": env.state_dict() if hasattr(env, "state_dict") else {},
+            "rng": torch.get_rng_state(),
+        }
+
+    def load_agent_state(self, state: dict) -> None:
+        """The agent's weights and its step count only (for reading a run, not training)."""
+        try:
+            self.agent.load_state_dict(state["agent"])
+        except (RuntimeError, ValueError, KeyError) as error:
+            raise StateMismatch(error) from error
+        self.steps = int(state["progress"]["steps"])
+
+    def load_state_dict(self, state: dict) -> None:
+        """Go on from `state_dict()`; an environment that keeps no state of its own starts
+        fresh episodes, and the agent with it. StateMismatch where the agent differs."""
+        held, wanted = len(state["rollout"]["obs"]), self.config.num_envs
+        if held != wanted:
+            raise TrainingError(
+                f"the checkpoint holds {held} environments and num_envs is {wanted}; "
+                f"set num_envs back to {held} in the run's config.toml to resume"
+            )
+        try:
+            self.agent.load_state_dict(state["agent"])
+            self.optimizer.load_state_dict(state["optimizer"])
+            self.levels.load_state_dict(state["levels"])
+        except (RuntimeError, ValueError, KeyError) as error:
+            raise StateMismatch(error) from error
+        self.reward_norm.load_state_dict(state["reward_norm"])
+        self.update = int(state["progress"]["update"])
+        self.steps = int(state["progress"]["steps"])
+        rollout = state["rollout"]
+        self.obs, self.choice = rollout["obs"], rollout["choice"]
+        self.resetting, self.discounted = rollout["resetting"], rollout["discounted"]
+        self.episode_return = rollout["episode_return"].numpy().copy()
+        self.episode_length = rollout["episode_length"].numpy().copy()
+        self.arc_length = rollout["arc_length"].numpy().copy()
+        self.stats = Statistics(
+            **{
+                name: value.numpy().copy() if isinstance(value, torch.Tensor) else list(value)
+                for name, value in state["statistics"].items()
+            }
+        )
+        env = getattr(self.env, "unwrapped", self.env)
+        if state["env"] and hasattr(env, "load_state_dict"):
+            env.load_state_dict(state["env"])
+        else:  # its episodes cannot be restored: start fresh ones, with fresh options
+            self.start(self.config.seed + self.update)
+            self.resetting.zero_()
+            self.discounted.zero_()
+            self.levels.restart(torch.ones(wanted, dtype=torch.bool))
+            self.episode_return[:] = 0
+            self.episode_length[:] = 0
+            self.arc_length[:] = 0
+        torch.set_rng_state(state["rng"])
 
     # --- reporting ----------------------------------------------------------------------
 

@@ -46,10 +46,10 @@ from . import config as configuration
 from .board import open_board
 from .config import TrainConfig
 from .evaluation_plan import EvaluationPlan, plan_evaluations
-from .optionppo import OptionPPO, TrainingError, run
+from .optionppo import OptionPPO, StateMismatch, TrainingError, run
 
-CHECKPOINT_FORMAT = 3  # 2: the option hierarchy's state per level; 3: one meta param group
-AGENT_FORMATS = (2, 3)  # formats whose agent weights load as they are (eval, rules, play)
+CHECKPOINT_FORMAT = 4  # 3: one meta param group; 4: the trainer's own state_dict
+AGENT_FORMATS = (2, 3, 4)  # formats whose agent weights load as they are (eval, rules, play)
 # workers inherit the parent, so the rule file's classes need no pickling (where there is fork)
 WORKER_START = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
 EVAL_SEED = 50_000  # the episodes that choose `best.pt`: apart from training's and `nudge eval`'s
@@ -503,42 +503,15 @@ def _trim_metrics(path: Path, update: int) -> None:
 
 
 def checkpoint_state(session: Session) -> dict:
-    trainer = session.trainer
-    env = trainer.env.unwrapped if hasattr(trainer.env, "unwrapped") else trainer.env
+    """The trainer's state, and the run's own: the best evaluation so far and its size."""
     return {
         "format": CHECKPOINT_FORMAT,
-        "agent": trainer.agent.state_dict(),
-        "optimizer": trainer.optimizer.state_dict(),
-        "reward_norm": trainer.reward_norm.state_dict(),
-        "progress": {
-            "update": trainer.update,
-            "steps": trainer.steps,
+        "trainer": session.trainer.state_dict(),
+        "run": {
             "best": session.best[0],
             "best_return": session.best[1],
             "eval_episodes": session.plan.episodes if session.plan is not None else -1,
         },
-        "rollout": {
-            "obs": trainer.obs,
-            "choice": trainer.choice,
-            "needs_decision": trainer.needs_decision,
-            "resetting": trainer.resetting,
-            "discounted": trainer.discounted,
-            "episode_return": torch.from_numpy(trainer.episode_return),
-            "episode_length": torch.from_numpy(trainer.episode_length),
-            "arc_length": torch.from_numpy(trainer.arc_length),
-            **(
-                {
-                    "option": trainer.hierarchy.option,
-                    "local": trainer.hierarchy.local,
-                    "needs": trainer.hierarchy.needs,
-                    "elapsed": trainer.hierarchy.elapsed,
-                }
-                if trainer.hierarchy is not None
-                else {}
-            ),
-        },
-        "env": env.state_dict() if hasattr(env, "state_dict") else {},
-        "torch_rng": torch.get_rng_state(),
     }
 
 
@@ -564,11 +537,12 @@ def _first_line(error: BaseException) -> str:
     return text[0] if text else type(error).__name__
 
 
-AGENT_PARTS = ("agent", "progress.steps")
+AGENT_PARTS = ("trainer.agent", "trainer.progress.steps")
+OLD_AGENT_PARTS = ("agent", "progress.steps")  # formats 2 and 3 kept the agent at the top
 TRAINING_PARTS = (
     *AGENT_PARTS,
-    *("optimizer", "reward_norm", "progress.update", "progress.best", "rollout", "env"),
-    "torch_rng",
+    *(f"trainer.{part}" for part in ("optimizer", "reward_norm", "progress.update", "rollout")),
+    *("trainer.levels", "trainer.statistics", "trainer.env", "trainer.rng", "run.best"),
 )
 
 
@@ -602,22 +576,22 @@ def load_checkpoint(session: Session, path: Path, agent_only: bool = False) -> N
                 "(`nudge eval`, `nudge rules`), but to train on, start a new run"
             )
         raise SessionError(f"{path} is not a nudge-dsl checkpoint of format {CHECKPOINT_FORMAT}")
-    _require_parts(state, path, AGENT_PARTS if agent_only else TRAINING_PARTS)
+    older = found != CHECKPOINT_FORMAT
+    parts = OLD_AGENT_PARTS if older else AGENT_PARTS if agent_only else TRAINING_PARTS
+    _require_parts(state, path, parts)
     trainer = session.trainer
     try:
-        trainer.agent.load_state_dict(state["agent"])
-        if not agent_only:
-            trainer.optimizer.load_state_dict(state["optimizer"])
-    except (RuntimeError, ValueError, KeyError) as error:
-        lines = [line.strip() for line in str(error).splitlines() if line.strip()]
-        detail = lines[1] if len(lines) > 1 else lines[0] if lines else type(error).__name__
+        if agent_only:
+            trainer.load_agent_state(state if older else state["trainer"])
+        else:
+            trainer.load_state_dict(state["trainer"])
+            _restore_run_state(session, state["run"])
+    except StateMismatch as error:
         raise SessionError(
-            f"{path} does not match the agent of {session.rule_file.name} ({detail}); "
+            f"{path} does not match the agent of {session.rule_file.name} ({error.detail}); "
             "was the rule file edited after training?"
         ) from None
-    try:
-        _restore_training_state(session, state, agent_only)
-    except SessionError as error:
+    except TrainingError as error:
         raise SessionError(f"{path}: {error}") from None
     except (KeyError, TypeError, ValueError, AttributeError, IndexError, RuntimeError) as error:
         raise SessionError(
@@ -626,52 +600,10 @@ def load_checkpoint(session: Session, path: Path, agent_only: bool = False) -> N
         ) from None
 
 
-def _restore_training_state(session: Session, state: dict, agent_only: bool) -> None:
-    trainer = session.trainer
-    if agent_only:
-        trainer.steps = int(state["progress"]["steps"])
-        return
-    held, wanted = len(state["rollout"]["obs"]), session.config.num_envs
-    if held != wanted:
-        raise SessionError(
-            f"the checkpoint holds {held} environments and config.toml asks for {wanted}; "
-            f"set num_envs back to {held} to resume"
-        )
-    trainer.reward_norm.load_state_dict(state["reward_norm"])
-    trainer.update = int(state["progress"]["update"])
-    trainer.steps = int(state["progress"]["steps"])
-    progress = state["progress"]
-    if "best_return" in progress:  # older runs chose best.pt by training success: start over
-        session.best = (float(progress["best"]), float(progress["best_return"]))
-    if int(progress.get("eval_episodes", -1)) > 0:  # the next evaluations compare alike
-        session.kept_eval_episodes = int(progress["eval_episodes"])
-    rollout = state["rollout"]
-    trainer.obs, trainer.choice = rollout["obs"], rollout["choice"]
-    trainer.needs_decision, trainer.resetting = rollout["needs_decision"], rollout["resetting"]
-    trainer.discounted = rollout["discounted"]
-    trainer.episode_return = rollout["episode_return"].numpy().copy()
-    trainer.episode_length = rollout["episode_length"].numpy().copy()
-    trainer.arc_length = rollout["arc_length"].numpy().copy()
-    if trainer.hierarchy is not None:
-        hierarchy = trainer.hierarchy
-        hierarchy.option, hierarchy.local = rollout["option"], rollout["local"]
-        hierarchy.needs = rollout["needs"]
-        # steps each running option has run, for time-outs (older checkpoints: the arcs')
-        hierarchy.elapsed = rollout.get("elapsed", rollout["arc_length"].clone())
-    env = trainer.env.unwrapped if hasattr(trainer.env, "unwrapped") else trainer.env
-    if state["env"] and hasattr(env, "load_state_dict"):
-        env.load_state_dict(state["env"])
-    else:  # an environment without saved state starts fresh episodes, and so does the agent
-        trainer.start(session.config.seed + trainer.update)
-        trainer.resetting.zero_()
-        trainer.needs_decision.fill_(True)
-        if trainer.hierarchy is not None:
-            trainer.hierarchy.needs.fill_(True)
-        trainer.discounted.zero_()
-        trainer.episode_return[:] = 0
-        trainer.episode_length[:] = 0
-        trainer.arc_length[:] = 0
-    torch.set_rng_state(state["torch_rng"])
+def _restore_run_state(session: Session, run: dict) -> None:
+    session.best = (float(run["best"]), float(run["best_return"]))
+    if int(run.get("eval_episodes", -1)) > 0:  # the next evaluations compare alike
+        session.kept_eval_episodes = int(run["eval_episodes"])
 
 
 # --- the loop ---------------------------------------------------------------------------
