@@ -5,11 +5,8 @@ All but `compile` run without torch (a test holds them to it).
 
 from __future__ import annotations
 
-import contextlib
 import os
-import stat
 import sys
-import tempfile
 import time
 from enum import Enum
 from pathlib import Path
@@ -18,6 +15,7 @@ from typing import Annotated
 import typer
 
 from nudge_dsl.diagnostics import render_json, render_text
+from nudge_dsl.files import atomic_write
 
 from .base import FormatOption, OutputFormat, RuleFile, RuleFiles, command, fail, user_errors
 
@@ -110,26 +108,13 @@ def _replace(path: Path, data: bytes) -> None:
     target = path.resolve()
     if not os.access(target, os.W_OK):
         fail(f"cannot rewrite {path}: it is read-only")
-    status = target.stat()
-    try:
-        if status.st_nlink > 1:
-            raise PermissionError  # a rename would split the hard links
-        descriptor, name = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
-    except PermissionError:
-        _rewrite_in_place(path, target, data)
+    if target.stat().st_nlink > 1 or not os.access(target.parent, os.W_OK):
+        _rewrite_in_place(path, target, data)  # a rename would split hard links, or is refused
         return
-    temporary = Path(name)
     try:
-        with os.fdopen(descriptor, "wb") as handle:
+        with atomic_write(target, "wb") as handle:
             handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.chmod(temporary, stat.S_IMODE(status.st_mode))
-        with contextlib.suppress(PermissionError):  # only root can give a file away
-            os.chown(temporary, status.st_uid, status.st_gid)
-        temporary.replace(target)
     except OSError as error:
-        temporary.unlink(missing_ok=True)
         fail(f"cannot rewrite {path}: {error.strerror}")
 
 

@@ -1,6 +1,7 @@
 """The compiler (installed as `nudge_dsl.compiler`): a checked rule program becomes a
 sparse differentiable tensor program. Stages, one module each: `ir` (typed IR),
-`grounding`, `tensorize`, `valuation`, `reasoner` (forward chaining) and `cost`.
+`semantics` (compile options, torch-free), `grounding`, `tensorize`, `valuation`,
+`reasoner` (forward chaining) and `cost`.
 
 Names load on first use (PEP 562), so reading the typed IR never imports torch.
 """
@@ -19,7 +20,7 @@ _HOMES = {
     "TypedProgram": "ir",
     "lower": "ir",
     "lower_file": "ir",
-    "CompileOptions": "reasoner",
+    "CompileOptions": "semantics",
     "TensorProgram": "reasoner",
     "compile_file": "reasoner",
     "compile_program": "reasoner",
@@ -45,7 +46,8 @@ __all__ = [
 if TYPE_CHECKING:
     from .cost import CostReport, MemoryBudgetError, estimate, parse_size
     from .ir import CompileError, TypedProgram, lower, lower_file
-    from .reasoner import CompileOptions, TensorProgram, compile_file, compile_program
+    from .reasoner import TensorProgram, compile_file, compile_program
+    from .semantics import CompileOptions
     from .valuation import ValuationError
 
 

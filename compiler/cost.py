@@ -21,6 +21,7 @@ from .grounding import (
     instance_heads,
 )
 from .ir import Rule, TypedProgram
+from .semantics import NSFR_STEPS
 from .tensorize import plan_layers
 
 INDEX_BYTES = 8  # int64
@@ -128,7 +129,6 @@ def _default_costs(program: TypedProgram, atoms: AtomTable, recursion_steps):
 def _nsfr_costs(program: TypedProgram, atoms: AtomTable):
     """NSFR's own tensors: joint substitutions per clause, each instance's share in every
     head's mixture, and a (heads, G) table per chaining step."""
-    from .reasoner import NSFR_STEPS  # the count lives with the forward it governs
 
     shapes = {rule.index: group_literals(rule, program, False) for rule in program.rules}
     width = max((len(g.literals) for s in shapes.values() for g in s), default=1) or 1

@@ -18,7 +18,8 @@ from torch import nn
 
 from .crisp import crisp_values
 from .ir import Predicate, TypedProgram, goal_predicate
-from .reasoner import CompileOptions, TensorProgram
+from .reasoner import TensorProgram
+from .semantics import CompileOptions
 
 
 def goal_program(program: TypedProgram, options: Sequence[str]) -> TypedProgram | None:

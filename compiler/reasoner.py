@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
 
 import numpy as np
 import torch
@@ -34,11 +33,10 @@ from torch import nn
 from .cost import check_budget, estimate, format_bytes
 from .grounding import FALSE, TRUE, AtomNames, AtomTable, ground_rule, group_literals
 from .ir import TypedProgram, lower_file
+from .semantics import DEFAULT, NSFR_STEPS, SEMANTICS, CompileOptions
 from .tensorize import LayerBuffers, LayerPlan, plan_layers, tensorize_layer
 from .valuation import ValuationCall, check_range, evaluate, plan_valuations
 
-SEMANTICS = ("default", "nsfr")
-NSFR_STEPS = 2
 WEIGHT_EPSILON = 1e-8  # `1.0 ::` starts at a logit whose float32 sigmoid is exactly 1
 
 
@@ -139,21 +137,10 @@ class _Layer(nn.Module):
         )
 
 
-@dataclass(frozen=True)
-class CompileOptions:
-    semantics: str = "default"
-    gamma: float = 0.01
-    recursion_steps: int | None = None  # the most passes of a recursive layer
-    fixpoint_tolerance: float = 1e-6  # a recursive layer stops once no head moves more
-    default_weight: float = 0.5
-    debug: bool = False
-    seed: int = 0
-
-
 class TensorProgram(nn.Module):
     """A compiled rule program: observations (B, ...) → atom truth values (B, G)."""
 
-    def __init__(self, program: TypedProgram, options: CompileOptions = CompileOptions()):
+    def __init__(self, program: TypedProgram, options: CompileOptions = DEFAULT):
         super().__init__()
         if options.semantics not in SEMANTICS:
             raise ValueError(f"semantics must be one of {SEMANTICS}, not {options.semantics!r}")

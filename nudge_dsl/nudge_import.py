@@ -15,14 +15,10 @@ from pathlib import Path
 from .diagnostics import Diagnostic
 from .environments import EnvironmentInfo
 from .formatter import format_text
-from .parser import parse_text
+from .parser import RESERVED_WORDS, parse_text
 from .source import SourceFile
 
 RULE_SET_FILES = ("consts.txt", "preds.txt", "neural_preds.txt", "clauses.txt", "bk.txt")
-RESERVED = frozenset(
-    {"env", "type", "valuation", "action", "option", "over", "until", "within", "with", "not",
-     "true", "false"}
-)  # fmt: skip
 _OPTION_HEAD = re.compile(r"^opt\d+(_|$)")
 _WORD = re.compile(r"(?<![A-Za-z0-9_*])([a-z0-9_*]+)(?![A-Za-z0-9_*])")
 _VARIABLE = re.compile(r"(?<![A-Za-z0-9_])([A-Z][A-Za-z0-9_]*)(?![A-Za-z0-9_])")
@@ -178,7 +174,7 @@ def _reserved_renames(types, heads, valuations, clause_words: set[str]) -> dict[
         t for s in [*heads, *valuations] for t in s.types
     }
     renames = {}
-    for word in sorted(words & RESERVED):
+    for word in sorted(words & RESERVED_WORDS):
         new = f"{word}_"
         while new in words:
             new += "_"

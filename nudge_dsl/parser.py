@@ -32,22 +32,11 @@ _LEXICAL_ERRORS = {
     "UNTERMINATED_COMMENT": "E003",
 }
 _CLAUSE_STARTS = frozenset({"IMPLIES", "NAME", "FLOAT", "INT"})
-_KEYWORDS = frozenset(
-    {
-        "ENV",
-        "TYPE",
-        "VALUATION",
-        "ACTION",
-        "OPTION",
-        "OVER",
-        "UNTIL",
-        "WITHIN",
-        "WITH",
-        "NOT",
-        "TRUE",
-        "FALSE",
-    }
-)
+_GRAMMAR = resources.files("nudge_dsl").joinpath("grammar.lark").read_text("utf-8")
+# the grammar's keywords, terminal → word: every terminal that is one lowercase literal
+_KEYWORD_WORDS = dict(re.findall(r'^([A-Z_]+):\s*"([a-z]+)"\s*$', _GRAMMAR, re.MULTILINE))
+_KEYWORDS = frozenset(_KEYWORD_WORDS)
+RESERVED_WORDS = frozenset(_KEYWORD_WORDS.values())  # no name may be one of these
 _PUNCTUATION = {
     "IMPLIES": ":-",
     "WEIGHT_OF": "::",
@@ -87,10 +76,9 @@ class ParseResult:
 
 @functools.cache
 def _lark() -> Lark:
-    grammar = resources.files("nudge_dsl").joinpath("grammar.lark").read_text("utf-8")
     start = ["clause", "token_stream"]
-    cache = _table_cache(grammar)  # the built LALR tables load ten times faster than they build
-    return Lark(grammar, parser="lalr", lexer="basic", start=start, cache=cache or False)
+    cache = _table_cache(_GRAMMAR)  # the built LALR tables load ten times faster than they build
+    return Lark(_GRAMMAR, parser="lalr", lexer="basic", start=start, cache=cache or False)
 
 
 def _table_cache(grammar: str) -> str | None:

@@ -11,15 +11,15 @@ import torch
 from torch import nn
 
 from nudge_dsl import ast
-from nudge_dsl.checks import GOAL_KEYWORDS
+from nudge_dsl.checks import GOAL_KEYWORDS, OPTION_PARTS
 from nudge_dsl.compiler import CompileOptions, TensorProgram, TypedProgram
 from nudge_dsl.compiler.goals import GoalProgram
 from nudge_dsl.errors import UserError
+from nudge_dsl.files import atomic_write
 
 from .networks import OptionMLPs, RunningNorm, mlp
 from .policies import LogicPolicy, NeuralPolicy
 
-OPTION_PARTS = ("actor", "critic", "terminator")
 MASKED_LOGIT = -1e9  # finite, so p·log p stays 0 for a padded choice
 
 
@@ -349,6 +349,5 @@ class Agent(nn.Module):
 
 def save_option(agent: Agent, index: int, path: Path) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = path.with_suffix(path.suffix + ".tmp")
-    torch.save(agent.option_state(index), temporary)
-    temporary.replace(path)
+    with atomic_write(path, "wb") as handle:
+        torch.save(agent.option_state(index), handle)

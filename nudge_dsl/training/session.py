@@ -32,6 +32,7 @@ from nudge_dsl.compiler import CompileError, CompileOptions, TypedProgram, lower
 from nudge_dsl.diagnostics import Diagnostic
 from nudge_dsl.environments import COMMON_KEYWORDS, SUCCESS, VECTOR
 from nudge_dsl.errors import UserError
+from nudge_dsl.files import atomic_write
 from nudge_dsl.gym_adapter import Adapter, AdapterError
 from nudge_dsl.runtime.agent import Agent, AgentError, describe
 from nudge_dsl.runtime.vector import (
@@ -490,12 +491,10 @@ def _trim_metrics(path: Path, update: int) -> None:
     lines = _metric_lines(path)
     kept = _logged_rows(path, upto=update)
     text = "".join(lines[:1] + [lines[r["__line__"] - 1] for r in kept])
-    temporary = path.with_suffix(".tmp")
     try:
-        temporary.write_text(text, encoding="utf-8")  # no header yet: the next row writes one
-        temporary.replace(path)
+        with atomic_write(path) as handle:
+            handle.write(text)  # no header yet: the next row writes one
     except OSError as error:
-        temporary.unlink(missing_ok=True)
         raise SessionError(f"cannot rewrite {path} ({error.strerror}); is the disk full?") from None
 
 
@@ -517,15 +516,10 @@ def checkpoint_state(session: Session) -> dict:
 
 def save_checkpoint(session: Session, name: str) -> Path:
     path = session.checkpoints / name
-    temporary = path.with_suffix(".tmp")
     try:
-        with temporary.open("wb") as handle:
+        with atomic_write(path, "wb") as handle:  # a kill never leaves half a checkpoint
             torch.save(checkpoint_state(session), handle)
-            handle.flush()
-            os.fsync(handle.fileno())  # on disk before the rename: a crash keeps one whole file
-        temporary.replace(path)  # atomic: a kill never leaves half a checkpoint
     except (OSError, RuntimeError) as error:  # torch.save reports a full disk as RuntimeError
-        temporary.unlink(missing_ok=True)
         raise SessionError(
             f"cannot write {path} ({_first_line(error)}); is the disk full?"
         ) from None

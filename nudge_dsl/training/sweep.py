@@ -24,6 +24,7 @@ from pathlib import Path
 import tomllib
 
 from ..errors import UserError
+from ..files import atomic_write
 from .sweep_spec import SweepSpec, Trial, read_sweep
 
 SWEEP_FILE, TRIALS_FILE, TRIALS_DIR, RESULT_FILE = (
@@ -235,9 +236,8 @@ def write_records(directory: Path, records: list[TrialRecord]) -> None:
     writer.writeheader()
     for record in records:
         writer.writerow(asdict(record))
-    temporary = directory / f".{TRIALS_FILE}.tmp"
-    temporary.write_text(buffer.getvalue(), encoding="utf-8")
-    os.replace(temporary, directory / TRIALS_FILE)
+    with atomic_write(directory / TRIALS_FILE) as handle:
+        handle.write(buffer.getvalue())
 
 
 def read_records(directory: Path) -> list[TrialRecord]:
