@@ -115,8 +115,8 @@ def atari_rows(seconds: float) -> dict[str, list[tuple[str, float]]]:
         return {}
     from nudge_dsl.checks import check_source
     from nudge_dsl.compiler import lower
+    from nudge_dsl.runtime.factories import environment_keywords, make_vector_env
     from nudge_dsl.source import SourceFile
-    from nudge_dsl.training.session import environment_keywords, make_vector_env
 
     found = {}
     for game in ("Freeway", "Seaquest"):

@@ -25,6 +25,7 @@ import numpy as np
 import torch
 
 from nudge_dsl.envs.meetingroom.vector import MeetingRoomVector
+from nudge_dsl.runtime import factories
 from nudge_dsl.training import session as sessions
 from nudge_dsl.training.config import load
 
@@ -124,8 +125,8 @@ def atari_env_alone(rule_file: Path, vector: str, steps: int) -> float:
 
     program = lower_file(str(rule_file))
     envs = load(None, None).num_envs
-    keywords = sessions.environment_keywords(program, {"vector": vector})
-    env = sessions.make_vector_env(program, envs, keywords)
+    keywords = factories.environment_keywords(program, {"vector": vector})
+    env = factories.make_vector_env(program, envs, keywords)
     try:
         env.reset(seed=0)
         rng = np.random.default_rng(0)

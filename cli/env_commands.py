@@ -26,7 +26,7 @@ def check_env_command(
     from nudge_dsl.compiler import lower_file
     from nudge_dsl.reports.env_check import check_environment
     from nudge_dsl.reports.env_table import report_text
-    from nudge_dsl.training.session import require_environment
+    from nudge_dsl.runtime.factories import require_environment
 
     with user_errors():
         program = lower_file(str(file))

@@ -19,7 +19,6 @@ from .base import (
     RunDir,
     Threads,
     command,
-    fail,
     seed_option,
     user_errors,
 )
@@ -52,11 +51,11 @@ def rules(
     checkpoint: CheckpointOption = DEFAULT_CHECKPOINT,
 ) -> None:
     """Print the learned program: a valid rule file with each rule's learned weight."""
-    from nudge_dsl.training import session as sessions
+    from nudge_dsl.reports.learned import run_rules
 
     run = _open_run(run_dir, checkpoint)
     with user_errors():
-        learned = sessions.learned_rules(run, min_weight, output_format is RulesFormat.json)
+        learned = run_rules(run, min_weight, output_format is RulesFormat.json)
     if output_format is RulesFormat.json:
         typer.echo(json.dumps(learned, indent=2))
     else:
@@ -123,43 +122,27 @@ def graph(
     """
     from nudge_dsl.compiler.ir import lower_file
     from nudge_dsl.reports import rule_graph as graphs
+    from nudge_dsl.reports.learned import run_weights
 
-    suffix = output.suffix.lower().lstrip(".") if output else ""
-    if output is not None and suffix not in (*graphs.IMAGE_FORMATS, *graphs.TEXT_FORMATS):
-        fail(f"{output}: write .svg, .png or .pdf to draw, or .dot, .mmd, .md or .txt for text")
+    with user_errors():
+        graphs.check_output(output)
     if target.is_dir():
         run = _open_run(target, checkpoint)
-        program, weights = run.program, None
-        if run.config.meta == "logic":
-            weights = run.trainer.agent.meta.program.rule_weights.tolist()
+        program, weights = run.program, run_weights(run)
     else:
         with user_errors():
             program, weights = lower_file(str(target)), None
     drawn = graphs.rule_graph(program, weights)
-    if suffix in graphs.IMAGE_FORMATS:
+    if output is not None:
         with user_errors():
-            graphs.render_image(graphs.to_dot(drawn), output)
+            graphs.write_graph(drawn, output_format.value, output)
         typer.echo(f"wrote {output}")
-        return
-    if output_format is GraphFormat.tree and output is None:
+    elif output_format is GraphFormat.tree:
         from rich.console import Console
 
         Console().print(graphs.to_tree(drawn))
-        return
-    if output_format is GraphFormat.tree:
-        text = graphs.tree_text(drawn)
-    elif output_format is GraphFormat.dot:
-        text = graphs.to_dot(drawn)
     else:
-        text = graphs.to_mermaid(drawn)
-    if output is None:
-        typer.echo(text, nl=False)
-        return
-    try:
-        output.write_text(text, encoding="utf-8")
-    except OSError as error:
-        fail(f"cannot write {output}: {error.strerror}")
-    typer.echo(f"wrote {output}")
+        typer.echo(graphs.graph_text(drawn, output_format.value), nl=False)
 
 
 @command(example="nudge play runs/meetingroom-logic-seed0-... --seed 3 --explain")

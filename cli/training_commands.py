@@ -82,6 +82,7 @@ def train(
     the latest.
     The rules printed, like every command that reads the run, are the best checkpoint's.
     """
+    from nudge_dsl.reports.learned import run_rules
     from nudge_dsl.training import config as configuration
     from nudge_dsl.training import session as sessions
 
@@ -144,7 +145,7 @@ def train(
         else:
             typer.echo(f"best checkpoint: the last weights, {best.trainer.steps:,} steps")
         if run.config.meta == "logic":
-            typer.echo(sessions.learned_rules(best))
+            typer.echo(run_rules(best))
         if eval_episodes:
             typer.echo(f"evaluation (best): {sessions.evaluate_run(best, eval_episodes)}")
             greedy = sessions.evaluate_run(best, eval_episodes, greedy=True)

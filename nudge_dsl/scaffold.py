@@ -40,7 +40,8 @@ def scaffold(name: str, env_id: str, directory: Path) -> Scaffold:
     actions = tuple(_atom_name(a) for a in lookup.info.actions)
     if "actions" in keywords or actions != lookup.info.actions:
         keywords["actions"] = actions
-    env = Adapter(*_features(keywords))(gym.make(env_id))
+    adapter = lookup.info.adapter or Adapter(None, False)  # with the features it resolved
+    env = adapter(gym.make(env_id))
     size = int(env.observation_space.shape[0])
     env.close()
     features = [f"f{i}" for i in range(min(size, MAX_FEATURES))]
@@ -71,14 +72,6 @@ def write(scaffold_: Scaffold, directory: Path) -> list[Path]:
     for path in paths:
         path.write_text(scaffold_.files[path.name], encoding="utf-8")
     return paths
-
-
-def _features(keywords: dict):
-    if "features" not in keywords:
-        return None, False
-    from .envs.minigrid import ObjectView  # the [minigrid] extra
-
-    return ObjectView, True
 
 
 def _atom_name(action: str) -> str:

@@ -392,6 +392,10 @@ def test_every_help_is_plain_and_its_example_paths_exist() -> None:
                 assert (ROOT / word).exists(), f"{name}: {word}"
 
 
-def test_shell_completion_script_is_offered() -> None:
-    status, output = invoke("--show-completion", "bash")
+def test_shell_completion_script_is_offered(monkeypatch) -> None:
+    import typer.completion
+
+    # typer reads the shell from the process tree, which a job started in the background lacks
+    monkeypatch.setattr(typer.completion, "_get_shell_name", lambda: "bash")
+    status, output = invoke("--show-completion")
     assert status == 0 and "_NUDGE_COMPLETE" in output

@@ -13,6 +13,7 @@ from conftest import MINIGRID_SKIP
 from nudge_dsl.checks import check_source
 from nudge_dsl.cli.app import app
 from nudge_dsl.formatter import format_text
+from nudge_dsl.runtime import factories
 from nudge_dsl.source import SourceFile
 from nudge_dsl.training import session as sessions
 from nudge_dsl.training.config import load
@@ -101,7 +102,7 @@ def test_discrete_and_tuple_observations_are_flattened(env_id, size, actions, fo
     from nudge_dsl.compiler import lower_file
 
     program = lower_file(str(folder / "file.pl"))
-    env = sessions.make_vector_env(program, 2, sessions.environment_keywords(program))
+    env = factories.make_vector_env(program, 2, factories.environment_keywords(program))
     obs, _ = env.reset(seed=0)
     assert obs.shape == (2, size) and obs.dtype == np.float32
     assert set(np.unique(obs)) <= {0.0, 1.0}
@@ -122,7 +123,7 @@ def test_a_features_function_shapes_the_observation(folder: Path) -> None:
 
     program = lower_file(str(folder / "file.pl"))
     assert program.environment.actions == ("w", "s", "e", "n")
-    env = sessions.make_env(program, sessions.environment_keywords(program))
+    env = factories.make_env(program, factories.environment_keywords(program))
     obs, _ = env.reset(seed=0)
     assert obs.tolist() == [0.0, 0.0]
     obs, *_ = env.step(2)  # east, not slippery

@@ -15,7 +15,7 @@ from nudge_dsl.checks import check_source
 from nudge_dsl.cli.app import app
 from nudge_dsl.compiler import compile_file, compile_program, lower
 from nudge_dsl.parser import parse
-from nudge_dsl.reports import learned_program, learned_rules
+from nudge_dsl.reports import learned_program, learned_rules, run_rules
 from nudge_dsl.source import SourceFile
 from nudge_dsl.training import session as sessions
 
@@ -77,7 +77,7 @@ def test_printed_program_recompiles_to_the_trained_program(
     trained = run.trainer.agent.meta.program
     original = trained.program.program
     weights = trained.rule_weights.tolist()
-    printed = compiled_from_text(sessions.learned_rules(run), tmp_path)
+    printed = compiled_from_text(run_rules(run), tmp_path)
     # the trained program with its rules in the printed order: identical index buffers
     order = [r.index for r in learned_rules(original, weights)]
     declarations = [c for c in original.clauses if not isinstance(c, ast.Rule)]
@@ -101,7 +101,7 @@ def test_printed_program_recompiles_to_the_trained_program(
 
 def test_printed_program_is_a_fixed_point(trained_run: Path, tmp_path: Path) -> None:
     run = sessions.open_run(trained_run, "latest")
-    text = sessions.learned_rules(run)
+    text = run_rules(run)
     printed = compiled_from_text(text, tmp_path)
     again = learned_program(
         printed.program.program, printed.rule_weights.tolist(), title=text.splitlines()[0][2:]

@@ -15,6 +15,7 @@ import pytest
 
 from conftest import ATARI_SKIP
 from nudge_dsl.compiler import lower_file
+from nudge_dsl.runtime import factories
 from nudge_dsl.runtime.vector import (
     EnvironmentFailure,
     WorkerFailures,
@@ -34,8 +35,8 @@ FREEWAY = ROOT / "rules" / "freeway.pl"
 def stepped(rule_file: Path, vector: str, count: int, steps: int) -> list[tuple]:
     """Every step's (observation, reward, terminated, truncated) under seeded random actions."""
     program = lower_file(str(rule_file))
-    keywords = sessions.environment_keywords(program, {"vector": vector})
-    env = sessions.make_vector_env(program, count, keywords)
+    keywords = factories.environment_keywords(program, {"vector": vector})
+    env = factories.make_vector_env(program, count, keywords)
     assert isinstance(env, WorkerFailures) == (vector == "async")
     rng = np.random.default_rng(7)
     try:

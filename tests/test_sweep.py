@@ -241,26 +241,49 @@ def test_settings_the_sweep_owns_are_refused(tmp_path: Path, extra: str, message
         read_sweep(sweep_file(tmp_path, text=TINY.replace("seeds = [0, 1]", "seeds = [0, 0]")))
 
 
+# `nudge sweep` as a user runs it, but the trial holds after its first update, having
+# said so through a file: the test interrupts it there, however fast or slow the machine.
+HELD_AFTER_FIRST_UPDATE = """
+import sys, time
+from pathlib import Path
+from nudge_dsl.training import session
+event, train = Path(sys.argv.pop(1)), session.train
+def held(run, on_update=None):
+    def hook(row):
+        if on_update is not None:
+            on_update(row)
+        event.touch()
+        while True:
+            time.sleep(0.01)
+    return train(run, hook)
+session.train = held
+from nudge_dsl.cli.app import main
+sys.argv[0] = "nudge"
+main()
+"""
+
+
 def test_ctrl_c_marks_the_running_trial_interrupted_and_resume_finishes_it_exactly(
     tmp_path: Path,
 ) -> None:
     one_trial = TINY.replace(', "{root}/rules/meetingroom_flat.pl"', "").replace("[0, 1]", "[0]")
     path = sweep_file(tmp_path, steps=6144, text=one_trial)
     directory = create_sweep(path, tmp_path / "stopped")
-    command = [sys.executable, "-m", "nudge_dsl.cli", "sweep", "--resume", str(directory)]
-    command += ["--backend", "serial"]
+    event = tmp_path / "first-update"
+    command = [sys.executable, "-c", HELD_AFTER_FIRST_UPDATE, str(event)]
+    command += ["sweep", "--resume", str(directory), "--backend", "serial"]
     driver = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    metrics = directory / "trials" / "000-meetingroom-seed0" / "metrics.csv"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:
-        if metrics.is_file() and 3 <= len(metrics.read_text().splitlines()) <= 8:
-            break
+    deadline = time.monotonic() + 600
+    while not event.exists() and driver.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
+    assert event.exists(), driver.communicate(timeout=60)[0]
     driver.send_signal(signal.SIGINT)
     output, _ = driver.communicate(timeout=120)
     assert driver.returncode == 1 and "nudge sweep --resume" in output, output
     assert "Traceback" not in output, output
     assert [r.state for r in read_records(directory)] == ["interrupted"]
+    rows = (directory / "trials" / "000-meetingroom-seed0" / "metrics.csv").read_text()
+    assert len(rows.splitlines()) == 2  # the header and update 1: interrupted mid-run
     result = runner.invoke(app, ["sweep", "--resume", str(directory), "--backend", "serial"])
     assert result.exit_code == 0, result.output
     straight = create_sweep(path, tmp_path / "straight")

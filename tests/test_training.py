@@ -11,6 +11,7 @@ import torch
 from typer.testing import CliRunner
 
 from nudge_dsl.cli.app import app
+from nudge_dsl.reports import run_rules
 from nudge_dsl.training import session as sessions
 from nudge_dsl.training.config import ConfigError, TrainConfig, load
 from nudge_dsl.training.optionppo import TrainingError
@@ -45,7 +46,7 @@ def test_each_of_the_four_agents_trains(tmp_path: Path, path: Path, meta: str) -
         assert len(list(csv.DictReader(handle))) == 4
     assert (run.directory / path.name).read_text() == path.read_text()
     if meta == "logic":
-        printed = sessions.learned_rules(run)
+        printed = run_rules(run)
         assert printed.count("::") == len(run.trainer.agent.meta.program.program.rules)
 
 

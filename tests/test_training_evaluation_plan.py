@@ -16,6 +16,7 @@ from typer.testing import CliRunner
 from conftest import ATARI_SKIP, MINIGRID_SKIP
 from nudge_dsl.cli.app import app
 from nudge_dsl.compiler import lower_file
+from nudge_dsl.runtime import factories
 from nudge_dsl.training import session as sessions
 from nudge_dsl.training.config import load
 from nudge_dsl.training.evaluation_plan import (
@@ -173,16 +174,16 @@ def test_train_prints_the_plan_the_warning_and_the_evaluations_share(tmp_path: P
 )
 def test_each_shipped_env_declares_its_episode_limit(rule_file: str, limit: int) -> None:
     program = lower_file(str(ROOT / rule_file))
-    env = sessions.make_env(program, sessions.environment_keywords(program))
+    env = factories.make_env(program, factories.environment_keywords(program))
     try:
-        assert sessions.episode_limit(env) == limit
+        assert factories.episode_limit(env) == limit
     finally:
         env.close()
 
 
 def test_a_gymnasium_time_limit_is_an_episode_limit() -> None:
     env = gymnasium.make("CartPole-v1")
-    assert sessions.episode_limit(env) == 500
+    assert factories.episode_limit(env) == 500
     env.close()
 
 
@@ -220,11 +221,11 @@ class Limited(gymnasium.Wrapper):
 
 def test_the_least_of_the_declared_limits_counts() -> None:
     env = Limited(gymnasium.make("CartPole-v1", max_episode_steps=300))
-    assert sessions.episode_limit(env) == 300
+    assert factories.episode_limit(env) == 300
     env.close()
     env = Limited(gymnasium.make("CartPole-v1"))
     env.unwrapped.max_steps = np.int64(200)  # numpy integers count; floats do not
-    assert sessions.episode_limit(env) == 200
+    assert factories.episode_limit(env) == 200
     env.unwrapped.max_steps = 50.0
-    assert sessions.episode_limit(env) == 500
+    assert factories.episode_limit(env) == 500
     env.close()

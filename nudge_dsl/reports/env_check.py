@@ -13,7 +13,7 @@ from gymnasium.utils.env_checker import check_env
 
 from nudge_dsl.compiler import TypedProgram
 from nudge_dsl.compiler.valuation import ValuationCall, valuation_call
-from nudge_dsl.training.session import environment_keywords, make_env, make_vector_env
+from nudge_dsl.runtime.factories import environment_keywords, make_env, make_vector_env
 
 
 @dataclass(frozen=True)

@@ -12,9 +12,10 @@ import torch
 
 from nudge_dsl.compiler.explain import AtomExplanation, explain
 from nudge_dsl.runtime.agent import sample
+from nudge_dsl.runtime.factories import make_env
 from nudge_dsl.runtime.hierarchy import Hierarchy
 from nudge_dsl.runtime.policies import LogicPolicy
-from nudge_dsl.training.session import Session, make_env
+from nudge_dsl.training.session import Session
 
 
 @dataclass(frozen=True)

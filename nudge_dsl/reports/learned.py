@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 from nudge_dsl import ast
+from nudge_dsl.errors import UserError
 from nudge_dsl.formatter import format_clause, format_program, format_rule
 
 WEIGHT_DIGITS = 6
@@ -96,3 +97,32 @@ def weighted_program(program: ast.Program, weights: Sequence[float]) -> str:
         for clause in program.clauses
     )
     return format_program(replace(program, clauses=clauses))
+
+
+class NoRulesError(UserError, ValueError):
+    """The run's meta policy is neural: it learned weights, not rules."""
+
+
+def run_weights(session) -> list[float] | None:
+    """The learned weight of each rule of a run's logic meta policy; None for a neural one."""
+    from nudge_dsl.runtime.policies import LogicPolicy
+
+    meta = session.trainer.agent.meta
+    return meta.program.rule_weights.tolist() if isinstance(meta, LogicPolicy) else None
+
+
+def run_rules(session, min_weight: float | None = None, as_json: bool = False):
+    """A trained run's program as a rule file with its learned weights (or as data)."""
+    from nudge_dsl.bindings import anchor_bindings
+
+    weights = run_weights(session)
+    if weights is None:
+        raise NoRulesError(
+            f"{session.directory}: the meta policy is neural, so there are no rules to print"
+        )
+    meta_program = session.trainer.agent.meta.program.program.program
+    program = anchor_bindings(meta_program, session.rule_file.parent)
+    if as_json:
+        return learned_json(program, weights, min_weight)
+    title = f"learned by {session.directory.name} ({session.trainer.steps:,} steps)"
+    return learned_program(program, weights, min_weight, title)

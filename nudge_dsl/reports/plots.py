@@ -18,7 +18,8 @@ import torch
 
 from nudge_dsl.environments import GridProbe
 from nudge_dsl.errors import UserError
-from nudge_dsl.training.session import Session, env_constructor_keywords
+from nudge_dsl.runtime.factories import env_constructor_keywords
+from nudge_dsl.training.session import Session
 
 Z_95 = 1.96
 

@@ -263,3 +263,37 @@ def render_image(dot: str, path: Path) -> None:
     )
     if done.returncode != 0:
         raise GraphRenderError(f"{path}: dot failed: {done.stderr.strip()}")
+
+
+# --- writing a graph in the format asked for ----------------------------------------------
+
+GRAPH_FORMATS = ("dot", "mermaid", "tree")
+
+
+def check_output(path: Path | None) -> None:
+    """Refuse, before any work, an output file whose suffix names no format we write."""
+    suffix = path.suffix.lower().lstrip(".") if path is not None else ""
+    if path is not None and suffix not in (*IMAGE_FORMATS, *TEXT_FORMATS):
+        raise GraphRenderError(
+            f"{path}: write .svg, .png or .pdf to draw, or .dot, .mmd, .md or .txt for text"
+        )
+
+
+def graph_text(graph: RuleGraph, form: str) -> str:
+    """The graph as `dot`, `mermaid` or a `tree` of plain text."""
+    writers = {"dot": to_dot, "mermaid": to_mermaid, "tree": tree_text}
+    if form not in writers:
+        raise GraphRenderError(f"unknown graph format `{form}`: use {', '.join(GRAPH_FORMATS)}")
+    return writers[form](graph)
+
+
+def write_graph(graph: RuleGraph, form: str, path: Path) -> None:
+    """An image (drawn by Graphviz, whatever `form`) for .svg/.png/.pdf; else the text."""
+    check_output(path)
+    if path.suffix.lower().lstrip(".") in IMAGE_FORMATS:
+        render_image(to_dot(graph), path)
+        return
+    try:
+        path.write_text(graph_text(graph, form), encoding="utf-8")
+    except OSError as error:
+        raise GraphRenderError(f"cannot write {path}: {error.strerror}") from None

@@ -23,16 +23,16 @@ import torch
 from nudge_dsl.compiler import CompileOptions, lower_file
 from nudge_dsl.compiler.goals import GoalProgram
 from nudge_dsl.runtime.agent import Agent, AgentError, AgentSpec, OptionSpec, describe, save_option
-
-from .config import TrainConfig
-from .optionppo import OptionPPO, run
-from .session import (
-    SessionError,
+from nudge_dsl.runtime.factories import (
     environment_keywords,
     make_env,
     make_vector_env,
     require_environment,
 )
+
+from .config import TrainConfig
+from .optionppo import OptionPPO, run
+from .session import SessionError
 
 
 class GoalTask(gym.Wrapper):

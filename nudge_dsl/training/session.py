@@ -10,10 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
-import functools
 import math
-import multiprocessing
-import operator
 import os
 import shutil
 import time
@@ -21,26 +18,21 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
 import torch
 
-import nudge_dsl.envs.registration  # noqa: F401  (registers the environments)
 from nudge_dsl import ast
-from nudge_dsl.checks.declarations import plain_value
-from nudge_dsl.compiler import CompileError, CompileOptions, TypedProgram, lower_file
-from nudge_dsl.diagnostics import Diagnostic
-from nudge_dsl.environments import COMMON_KEYWORDS, SUCCESS, VECTOR
+from nudge_dsl.compiler import CompileOptions, TypedProgram, lower_file
+from nudge_dsl.environments import SUCCESS, VECTOR
 from nudge_dsl.errors import UserError
 from nudge_dsl.files import atomic_write
-from nudge_dsl.gym_adapter import Adapter, AdapterError
 from nudge_dsl.runtime.agent import Agent, AgentError, describe
-from nudge_dsl.runtime.vector import (
-    EnvironmentFailure,
-    GroupedVectorEnv,
-    WorkerFailures,
-    vector_mode,
-    worker_count,
+from nudge_dsl.runtime.factories import (
+    environment_keywords,
+    episode_limit,
+    make_env,
+    make_vector_env,
+    require_environment,
 )
 
 from . import config as configuration
@@ -51,8 +43,6 @@ from .optionppo import OptionPPO, StateMismatch, TrainingError, run
 
 CHECKPOINT_FORMAT = 4  # 3: one meta param group; 4: the trainer's own state_dict
 AGENT_FORMATS = (2, 3, 4)  # formats whose agent weights load as they are (eval, rules, play)
-# workers inherit the parent, so the rule file's classes need no pickling (where there is fork)
-WORKER_START = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
 EVAL_SEED = 50_000  # the episodes that choose `best.pt`: apart from training's and `nudge eval`'s
 
 
@@ -111,28 +101,6 @@ class Timing:
         )
 
 
-def episode_limit(env) -> int | None:
-    """The most steps an episode of this (single) env can last, where it says; else None.
-
-    The least of what it declares: an `episode_limit` attribute (any wrapper's: Atari's
-    `ObjectSlots` gives ALE's frame limit over the frame skip), gymnasium's time limit,
-    and the env's own `max_steps`."""
-    limits = []
-    for read in (
-        lambda: env.get_wrapper_attr("episode_limit"),
-        lambda: env.spec.max_episode_steps,
-        lambda: env.unwrapped.max_steps,
-    ):
-        try:
-            value = read()
-            limit = operator.index(value)  # numpy integers too; not floats
-        except (AttributeError, TypeError):
-            continue
-        if limit > 0 and not isinstance(value, bool):
-            limits.append(limit)
-    return min(limits, default=None)
-
-
 def evaluation_plan(session: Session) -> EvaluationPlan:
     """How many evaluations choose `best.pt`, and of how many episodes (made once)."""
     if session.plan is None:
@@ -148,93 +116,6 @@ def evaluation_plan(session: Session) -> EvaluationPlan:
             config.eval_episodes, session.kept_eval_episodes,
         )  # fmt: skip
     return session.plan
-
-
-def environment_keywords(program, overrides: dict | None = None) -> dict:
-    decl = program.program.of_kind(ast.EnvDecl)
-    keywords = {k.name: plain_value(k.value) for k in decl[0].keywords} if decl else {}
-    return keywords | (overrides or {})
-
-
-def require_environment(program: TypedProgram) -> None:
-    """Training needs an environment: a located E111 for a rule file that declares none."""
-    if program.environment is not None:
-        return
-    source = program.source
-    raise CompileError(
-        (
-            Diagnostic(
-                source,
-                source.span_at(0, 0),
-                "E111",
-                "the rule file declares no environment to train in",
-                "declare one at the top, e.g. `:- env meetingroom with n_floors = 4.`",
-            ),
-        )
-    )
-
-
-def env_constructor_keywords(info, keywords: dict) -> dict:
-    """The keywords the environment's constructor takes: without those nudge reads itself."""
-    own = {*info.nudge_keywords, *COMMON_KEYWORDS, "render_mode"}  # nudge sets the render mode
-    return {name: value for name, value in keywords.items() if name not in own}
-
-
-def make_vector_env(program, count: int, keywords: dict):
-    """`count` environments of the rule file's kind, stepping as the `vector` keyword (or
-    the kind's default) says; SessionError when they refuse keywords."""
-    info = program.environment
-    made = env_constructor_keywords(info, keywords)
-    try:
-        mode = vector_mode(info, keywords)
-        if info.gym_id is None and info.factory is None:
-            raise SessionError(
-                f"{program.source.name}: environment `{info.name}` has no gymnasium id"
-            )
-        if mode == "async":
-            fns = [functools.partial(_one_env, info, made) for _ in range(count)]
-            workers = GroupedVectorEnv(fns, worker_count(count), WORKER_START)
-            return WorkerFailures(workers, info.name)
-        if info.gym_id is None:  # a class named in the rule file
-            return gym.vector.SyncVectorEnv([functools.partial(_one_env, info, made)] * count)
-        if info.adapter is not None:
-            wrappers = [info.adapter]
-            return gym.make_vec(
-                info.gym_id, count, vectorization_mode="sync", wrappers=wrappers, **made
-            )
-        mode = "vector_entry_point" if gym.spec(info.gym_id).vector_entry_point else "sync"
-        return gym.make_vec(info.gym_id, num_envs=count, vectorization_mode=mode, **made)
-    except (AdapterError, EnvironmentFailure) as error:
-        raise SessionError(f"{program.source.name}: environment `{info.name}`: {error}") from None
-    except (ValueError, TypeError) as error:
-        raise SessionError(
-            f"{program.source.name}: environment `{info.name}` refused {made}: {error}"
-        ) from None
-
-
-def _one_env(info, made: dict) -> gym.Env:
-    """One environment as a vector env's copy: flattened and adapted as gym ids are."""
-    if info.gym_id is None:
-        return Adapter(None, False)(info.factory(**made))
-    env = gym.make(info.gym_id, **made)
-    return info.adapter(env) if info.adapter is not None else env
-
-
-def make_env(program, keywords: dict, render_mode: str | None = None):
-    """One environment of the run's kind, for watching an episode."""
-    info = program.environment
-    made = env_constructor_keywords(info, keywords)
-    if info.gym_id is None and info.factory is not None:
-        try:
-            env = info.factory(**made, render_mode=render_mode)
-        except TypeError:  # a class without render modes
-            env = info.factory(**made)
-        return Adapter(None, False)(env)
-    env = gym.make(info.gym_id, **made)
-    if render_mode in env.metadata.get("render_modes", ()):  # else watched without pictures
-        env.close()
-        env = gym.make(info.gym_id, render_mode=render_mode, **made)
-    return info.adapter(env) if info.adapter is not None else env
 
 
 def build(
@@ -700,27 +581,6 @@ def _append_metrics(path: Path, row: dict, state: dict, durable: bool) -> None:
                 os.fsync(handle.fileno())
     except OSError as error:
         raise SessionError(f"cannot write {path} ({error.strerror}); is the disk full?") from None
-
-
-def learned_rules(session: Session, min_weight: float | None = None, as_json=False):
-    """The learned program as a rule file (or as data); SessionError for a neural meta."""
-    from nudge_dsl.reports import learned_json, learned_program
-    from nudge_dsl.runtime.policies import LogicPolicy
-
-    meta = session.trainer.agent.meta
-    if not isinstance(meta, LogicPolicy):
-        raise SessionError(
-            f"{session.directory}: the meta policy is neural, so there are no rules to print"
-        )
-    from nudge_dsl.bindings import anchor_bindings
-
-    program = anchor_bindings(meta.program.program.program, session.rule_file.parent)
-    weights = meta.program.rule_weights.tolist()
-    if as_json:
-        return learned_json(program, weights, min_weight)
-    steps = session.trainer.steps
-    title = f"learned by {session.directory.name} ({steps:,} steps)"
-    return learned_program(program, weights, min_weight, title)
 
 
 def evaluate_run(
