@@ -18,6 +18,7 @@ from nudge_dsl.environments import EnvironmentResolver, find_environment
 from nudge_dsl.parser import ParseResult, parse
 from nudge_dsl.source import SourceFile
 
+from . import messages as M
 from .declarations import DeclarationChecks
 from .goals import GoalChecks
 from .lints import Lints
@@ -118,4 +119,4 @@ def check_files(paths: Iterable[str], *, warnings: bool, meta: str = "logic") ->
     return found
 
 
-SHOWN_BY_CHECK = frozenset({"W208"})  # warnings `nudge check` prints too: training would fail
+SHOWN_BY_CHECK = frozenset({M.MISSING_CHECKPOINT.code})  # warnings `check` shows: training fails

@@ -14,6 +14,7 @@ from nudge_dsl.environments import (
 from nudge_dsl.source import Span
 from nudge_dsl.suggest import did_you_mean, variable_lookalike
 
+from . import messages as M
 from .state import GOAL_KEYWORDS, OPTION_KEYWORDS, OPTION_PARTS, CheckerState, PredicateInfo
 from .wording import counted, known_list, with_article
 
@@ -24,12 +25,7 @@ class DeclarationChecks(CheckerState):
     def collect_environment(self) -> None:
         for decl in self.program.of_kind(ast.EnvDecl):
             if self.environment_decl is not None:
-                self.report(
-                    decl.span,
-                    "E106",
-                    "a second `env` declaration",
-                    f"it is declared on line {self.environment_decl.span.line}",
-                )
+                self.report(decl.span, M.SECOND_ENV, line=self.environment_decl.span.line)
                 continue
             self.environment_decl = decl
             if decl.is_gym_id and self.report_bad_action_names(decl):
@@ -38,7 +34,7 @@ class DeclarationChecks(CheckerState):
                 lookup = self.lookup_environment(decl)
                 if lookup.info is None:
                     self.report(
-                        decl.name_span, "E111", f"environment `{decl.name}`: {lookup.problem}"
+                        decl.name_span, M.ENV_NOT_MADE, name=decl.name, problem=lookup.problem
                     )
                     continue
             else:
@@ -47,10 +43,10 @@ class DeclarationChecks(CheckerState):
                 problem = f" ({lookup.problem})" if lookup.problem else ""
                 known = known_environments()
                 hint = did_you_mean(decl.name, known) or (
-                    f"known environments: {', '.join(known)}" if known else None
+                    f"known environments: {', '.join(known)}" if known else ""
                 )
                 self.report(
-                    decl.name_span, "E111", f"unknown environment `{decl.name}`{problem}", hint
+                    decl.name_span, M.UNKNOWN_ENV, name=decl.name, problem=problem, suggestion=hint
                 )
                 continue
             self.environment = lookup.info
@@ -64,7 +60,7 @@ class DeclarationChecks(CheckerState):
                 actions_problem(plain_value(keyword.value)) if keyword.name == ACTIONS else None
             )
             if problem is not None:
-                self.report(keyword.value_span, "E116", problem)
+                self.report(keyword.value_span, M.ACTIONS_KEYWORD, problem=problem)
                 return True
         return False
 
@@ -86,59 +82,47 @@ class DeclarationChecks(CheckerState):
             if common is not None and plain_value(keyword.value) not in allowed:
                 self.report(
                     keyword.value_span,
-                    "E116",
-                    f"`{keyword.name}` is one of {', '.join(map(repr, allowed))}",
-                    common.description,
+                    M.KEYWORD_CHOICE,
+                    keyword=keyword.name,
+                    allowed=", ".join(map(repr, allowed)),
+                    description=common.description,
                 )
                 continue
             if keyword.name in seen:
-                self.report(keyword.span, "E116", f"keyword `{keyword.name}` given twice")
+                self.report(keyword.span, M.KEYWORD_TWICE, keyword=keyword.name)
             seen.add(keyword.name)
             if spec is None:
+                known = [k.name for k in info.keywords]
                 self.report(
                     keyword.span,
-                    "E116",
-                    f"`{info.name}` has no keyword `{keyword.name}`",
-                    did_you_mean(keyword.name, [k.name for k in info.keywords])
-                    or known_list("keywords", [k.name for k in info.keywords]),
+                    M.UNKNOWN_ENV_KEYWORD,
+                    env=info.name,
+                    keyword=keyword.name,
+                    suggestion=did_you_mean(keyword.name, known) or known_list("keywords", known),
                 )
             elif not _value_has_kind(keyword.value, spec.kind):
                 self.report(
                     keyword.value_span,
-                    "E116",
-                    f"`{keyword.name}` expects {_kind_name(spec.kind)}, "
-                    f"got {_describe_value(keyword.value)}",
-                    spec.description or None,
+                    M.KEYWORD_KIND,
+                    keyword=keyword.name,
+                    kind=_kind_name(spec.kind),
+                    value=_describe_value(keyword.value),
+                    description=spec.description,
                 )
 
     def collect_types(self) -> None:
         for decl in self.program.of_kind(ast.TypeDecl):
             if decl.name in self.types:
                 first = self.types[decl.name]
-                self.report(
-                    decl.name_span,
-                    "E106",
-                    f"type `{decl.name}` is declared twice",
-                    f"first declared on line {first.span.line}; merge the two lists",
-                )
+                self.report(decl.name_span, M.TYPE_TWICE, name=decl.name, line=first.span.line)
                 continue
             self.types[decl.name] = decl
             if not decl.constants:
-                self.report(
-                    decl.name_span,
-                    "E119",
-                    f"type `{decl.name}` has no constants",
-                    "list its objects: `:- type enemy = [e1, e2].`",
-                )
+                self.report(decl.name_span, M.EMPTY_TYPE, name=decl.name)
             for constant in decl.constants:
                 owner = self.constant_types.get(constant.name)
                 if owner is not None:
-                    self.report(
-                        constant.span,
-                        "E106",
-                        f"constant `{constant.name}` already belongs to type `{owner}`",
-                        "a constant belongs to exactly one type",
-                    )
+                    self.report(constant.span, M.CONSTANT_TWICE, name=constant.name, owner=owner)
                     continue
                 self.constant_types[constant.name] = decl.name
                 if _looks_like_variable(constant):
@@ -147,11 +131,7 @@ class DeclarationChecks(CheckerState):
     def report_lookalike(self, constant: ast.Constant) -> None:
         lookalike = variable_lookalike(constant.name)
         self.report(
-            constant.span,
-            "W205",
-            f"constant `{constant.name}` looks like a variable",
-            f"variables start with an uppercase letter (`{lookalike}`); rename the constant "
-            "if a constant is meant",
+            constant.span, M.CONSTANT_LIKE_VARIABLE, name=constant.name, lookalike=lookalike
         )
 
     def collect_declarations(self) -> None:
@@ -171,10 +151,10 @@ class DeclarationChecks(CheckerState):
         if existing is not None:
             self.report(
                 signature.name_span,
-                "E106",
-                f"`{signature.name}` is already declared as {with_article(existing.kind)} "
-                f"on line {existing.span.line}",
-                "each predicate is declared once",
+                M.PREDICATE_TWICE,
+                name=signature.name,
+                kind=with_article(existing.kind),
+                line=existing.span.line,
             )
             return
         types = [arg.value if arg.value in self.types else None for arg in signature.arg_types]
@@ -196,9 +176,9 @@ class DeclarationChecks(CheckerState):
                 if arg.value not in self.types:
                     self.report(
                         arg.span,
-                        "E112",
-                        f"unknown type `{arg.value}`",
-                        did_you_mean(arg.value, self.types)
+                        M.UNKNOWN_TYPE,
+                        name=arg.value,
+                        suggestion=did_you_mean(arg.value, self.types)
                         or f"declare it: `:- type {arg.value} = [...]`.",
                     )
 
@@ -210,20 +190,16 @@ class DeclarationChecks(CheckerState):
         """Report an action the environment lacks; True when the name is a known action."""
         if self.environment is None:
             if self.environment_decl is None:
-                self.report(
-                    action.span,
-                    "E111",
-                    f"action `{action.value}` needs an environment, and none is declared",
-                    "declare one first: `:- env meetingroom.`",
-                )
+                self.report(action.span, M.ACTION_WITHOUT_ENV, action=action.value)
             return False
         if action.value in self.environment.actions:
             return True
         self.report(
             action.span,
-            "E110",
-            f"`{self.environment.name}` has no action `{action.value}`",
-            did_you_mean(action.value, self.environment.actions)
+            M.UNKNOWN_ACTION,
+            env=self.environment.name,
+            action=action.value,
+            suggestion=did_you_mean(action.value, self.environment.actions)
             or known_list("actions", self.environment.actions),
         )
         return False
@@ -233,7 +209,7 @@ class DeclarationChecks(CheckerState):
             seen: set[str] = set()
             for choice in decl.choices:
                 if choice.value in seen:
-                    self.report(choice.span, "E113", f"`{choice.value}` is listed twice")
+                    self.report(choice.span, M.CHOICE_TWICE, choice=choice.value)
                 seen.add(choice.value)
                 if choice.value in self.options:
                     continue
@@ -243,29 +219,22 @@ class DeclarationChecks(CheckerState):
                 if head is not None and head.kind == "action":
                     self.report(
                         choice.span,
-                        "E113",
-                        f"`{choice.value}` is an action head; options choose over env actions "
-                        "or other options",
-                        f"name the env action `{head.declaration.action.value}`",
+                        M.CHOICE_IS_ACTION_HEAD,
+                        choice=choice.value,
+                        action=head.declaration.action.value,
                     )
                     continue
                 if self.environment is None:
                     if self.environment_decl is None:
-                        self.report(
-                            choice.span,
-                            "E111",
-                            f"`{choice.value}` is not an option, and without an environment "
-                            "it cannot be an action",
-                            "declare one first: `:- env meetingroom.`",
-                        )
+                        self.report(choice.span, M.CHOICE_WITHOUT_ENV, choice=choice.value)
                     continue
                 candidates = [*self.options, *self.environment.actions]
                 self.report(
                     choice.span,
-                    "E113",
-                    f"`{choice.value}` is neither an option nor an action of "
-                    f"`{self.environment.name}`",
-                    did_you_mean(choice.value, candidates)
+                    M.UNKNOWN_CHOICE,
+                    choice=choice.value,
+                    env=self.environment.name,
+                    suggestion=did_you_mean(choice.value, candidates)
                     or known_list("actions", self.environment.actions),
                 )
             self.check_option_keywords(decl)
@@ -277,39 +246,39 @@ class DeclarationChecks(CheckerState):
             name = decl.signature.name
             self.report(
                 keyword.value_span,
-                "W208",
-                f"`{name}`'s checkpoint {keyword.value} does not exist",
-                f"pretrain it: `nudge pretrain {self.source.name} --option {name}`, "
-                f"or fix the path (it is read relative to this file, as {path})",
+                M.MISSING_CHECKPOINT,
+                option=name,
+                checkpoint=keyword.value,
+                rule_file=self.source.name,
+                path=path,
             )
 
     def check_option_keywords(self, decl: ast.OptionDecl) -> None:
         seen: set[str] = set()
         for keyword in decl.keywords:
             if keyword.name in seen:
-                self.report(keyword.span, "E116", f"keyword `{keyword.name}` given twice")
+                self.report(keyword.span, M.KEYWORD_TWICE, keyword=keyword.name)
             seen.add(keyword.name)
             problem = _option_keyword_problem(keyword)
             if keyword.name not in OPTION_KEYWORDS:
                 self.report(
                     keyword.span,
-                    "E116",
-                    f"options have no keyword `{keyword.name}`",
-                    did_you_mean(keyword.name, OPTION_KEYWORDS)
+                    M.UNKNOWN_OPTION_KEYWORD,
+                    keyword=keyword.name,
+                    suggestion=did_you_mean(keyword.name, OPTION_KEYWORDS)
                     or known_list("keywords", OPTION_KEYWORDS),
                 )
             elif problem is not None:
                 message, hint = problem
-                self.report(keyword.value_span, "E116", message, hint)
+                self.report(keyword.value_span, M.OPTION_KEYWORD_VALUE, problem=message, hint=hint)
             elif keyword.name == "checkpoint":
                 self.check_checkpoint_exists(decl, keyword)
             elif keyword.name in GOAL_KEYWORDS and not decl.goal:
                 self.report(
                     keyword.span,
-                    "E116",
-                    f"`{keyword.name}` shapes the reward for reaching the option's goal, "
-                    f"but `{decl.signature.name}` has none",
-                    "declare a goal after the choices: `over [...] until done(agent)`",
+                    M.REWARD_WITHOUT_GOAL,
+                    keyword=keyword.name,
+                    option=decl.signature.name,
                 )
 
     def check_option_cycles(self) -> None:
@@ -324,12 +293,7 @@ class DeclarationChecks(CheckerState):
             if path is not None and path[0] == min(path):
                 choice = next(c for c in decl.choices if c.value == path[1 % len(path)])
                 chain = " → ".join([*path, name])
-                self.report(
-                    choice.span,
-                    "E117",
-                    f"options choose over each other in a cycle: {chain}",
-                    "an option may choose only over lower-level options and actions",
-                )
+                self.report(choice.span, M.OPTION_CYCLE, chain=chain)
 
     def check_constant_names(self, decl: ast.ValuationDecl, function) -> None:
         """A library that reads constants by name (`*, names`) may refuse names it cannot
@@ -343,9 +307,9 @@ class DeclarationChecks(CheckerState):
         if problem is not None:
             self.report(
                 decl.signature.name_span,
-                "E105",
-                f"valuation `{decl.signature.indicator}` cannot read a constant: {problem}",
-                "rename the constant in its type's list",
+                M.UNREADABLE_CONSTANT,
+                valuation=decl.signature.indicator,
+                problem=problem,
             )
 
     def check_valuations(self) -> None:
@@ -368,9 +332,10 @@ class DeclarationChecks(CheckerState):
                 if resolution.function is None:
                     self.report(
                         span,
-                        "E108",
-                        f"valuation `{decl.signature.indicator}`: {resolution.problem}",
-                        resolution.hint,
+                        M.VALUATION_NOT_FOUND,
+                        valuation=decl.signature.indicator,
+                        problem=resolution.problem,
+                        hint=resolution.hint or "",
                     )
                     continue
                 function = resolution.function
@@ -381,32 +346,22 @@ class DeclarationChecks(CheckerState):
             else:
                 self.report(
                     span,
-                    "E109",
-                    f"`{binding.describe()}` {problem}, but `{decl.signature.indicator}` passes "
-                    f"{decl.signature.arity + 1}: the observation batch and "
-                    f"{counted(decl.signature.arity, 'argument')}",
-                    f"a valuation function takes the observation batch, then one argument per "
-                    f"predicate argument: `def {binding.function}(obs"
-                    + "".join(f", {t.value}" for t in decl.signature.arg_types)
-                    + ")`",
+                    M.VALUATION_ARITY,
+                    function=binding.describe(),
+                    problem=problem,
+                    valuation=decl.signature.indicator,
+                    passed=decl.signature.arity + 1,
+                    arguments=counted(decl.signature.arity, "argument"),
+                    name=binding.function,
+                    parameters="".join(f", {t.value}" for t in decl.signature.arg_types),
                 )
 
     def report_missing_valuation_module(self, decl: ast.ValuationDecl, span: Span) -> None:
+        name = decl.signature.name
         if self.environment is not None:
-            message = (
-                f"`{self.environment.name}` has no valuation library to find "
-                f"`{decl.signature.name}` in"
-            )
-        elif self.environment_decl is not None:
-            return  # the unknown environment is already reported
-        else:
-            message = f"valuation `{decl.signature.name}` names no function and no environment"
-        self.report(
-            span,
-            "E108",
-            message,
-            'bind it: `= "package.module:function"` or `= "file.py"` next to the rule file',
-        )
+            self.report(span, M.NO_VALUATION_LIBRARY, env=self.environment.name, valuation=name)
+        elif self.environment_decl is None:  # else the unknown environment is reported already
+            self.report(span, M.VALUATION_UNBOUND, valuation=name)
 
 
 def _looks_like_variable(constant: ast.Constant) -> bool:

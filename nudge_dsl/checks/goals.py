@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from nudge_dsl import ast
 
+from . import messages as M
 from .state import CheckerState
 
 _Key = tuple[bool, str, tuple[str | None, ...]]  # (negated, predicate, constant or None)
@@ -24,10 +25,10 @@ class GoalChecks(CheckerState):
             if decl.timeout is not None and not 1 <= decl.timeout <= MAX_TIMEOUT:
                 self.report(
                     decl.timeout_span,
-                    "E122",
-                    f"option `{decl.signature.name}` times out after {decl.timeout} steps",
-                    f"a time-out counts steps the option runs: write `within N` with N from "
-                    f"1 to {MAX_TIMEOUT:,}",
+                    M.TIMEOUT_RANGE,
+                    option=decl.signature.name,
+                    timeout=decl.timeout,
+                    most=MAX_TIMEOUT,
                 )
             if decl.goal:
                 self.check_goal(decl)
@@ -44,11 +45,11 @@ class GoalChecks(CheckerState):
                 through = f" (through {' → '.join(path)})" if len(path) > 1 else ""
                 self.report(
                     literal.atom.name_span,
-                    "E121",
-                    f"the goal of `{decl.signature.name}` reads the {head.kind} head "
-                    f"`{head.name}`{through}, which is a choice of the meta policy, "
-                    "not a fact of the state",
-                    "name a valuation or a derived predicate that says the sub-task is done",
+                    M.GOAL_READS_CHOICE,
+                    option=decl.signature.name,
+                    kind=head.kind,
+                    head=head.name,
+                    through=through,
                 )
         if usable:
             outcome = "the goal can never hold"
@@ -84,11 +85,10 @@ class GoalChecks(CheckerState):
                     reported.add(variable.name)
                     self.report(
                         variable.span,
-                        "E104",
-                        f"variable `{variable.name}` in `not {literal.atom.predicate}` of the "
-                        f"goal of `{decl.signature.name}` is not bound by a positive goal atom",
-                        "a goal's variables mean 'some value'; bind each one in a positive "
-                        "literal of the goal, or write a constant",
+                        M.UNSAFE_GOAL_VARIABLE,
+                        variable=variable.name,
+                        predicate=literal.atom.predicate,
+                        option=decl.signature.name,
                     )
 
     # --- lints ------------------------------------------------------------------------
@@ -102,14 +102,8 @@ class GoalChecks(CheckerState):
             name = decl.signature.name
             goal = [self._literal_key(lit) for lit in decl.goal]
             if self._never_holds(decl, goal):
-                self.report(
-                    decl.goal[0].span.to(decl.goal[-1].span),
-                    "W207",
-                    f"the goal of `{name}` can never hold, so the option runs until it times "
-                    "out or the episode ends",
-                    "a goal that asks for a literal and its negation, or reads a predicate "
-                    "no live rule derives, is always false",
-                )
+                span = decl.goal[0].span.to(decl.goal[-1].span)
+                self.report(span, M.GOAL_NEVER_HOLDS, option=name)
                 continue
             rules = [rule for rule in self.program.rules if rule.head.predicate == name]
             names = [
@@ -117,13 +111,8 @@ class GoalChecks(CheckerState):
             ]
             shared = len(names) != len(set(names))  # a join: literal-by-literal would not do
             if rules and not shared and all(self._implies(rule, goal) for rule in rules):
-                self.report(
-                    decl.goal[0].span.to(decl.goal[-1].span),
-                    "W206",
-                    f"the goal of `{name}` holds wherever a rule chooses the option, so it "
-                    "ends after one step",
-                    "name the state the option should bring about, not the one it starts in",
-                )
+                span = decl.goal[0].span.to(decl.goal[-1].span)
+                self.report(span, M.GOAL_ALWAYS_HOLDS, option=name)
 
     def _never_holds(self, decl: ast.OptionDecl, goal: list[_Key]) -> bool:
         ground = {key for key in goal if None not in key[2]}

@@ -6,6 +6,7 @@ from collections import defaultdict
 
 from nudge_dsl import ast
 
+from . import messages as M
 from .state import CheckerState
 
 
@@ -19,24 +20,14 @@ class Lints(CheckerState):
                 occurrences[variable.name].append(variable)
         for name, found in occurrences.items():
             if len(found) == 1 and not name.startswith("_") and name not in unsafe:
-                self.report(
-                    found[0].span,
-                    "W201",
-                    f"variable `{name}` occurs only once in the rule",
-                    f"write `_` (or `_{name}`) if any value will do",
-                )
+                self.report(found[0].span, M.SINGLETON, variable=name)
 
     def check_duplicate_rules(self) -> None:
         seen: dict[tuple, ast.Rule] = {}
         for rule in self.program.rules:
             key = _canonical_rule(rule)
             if key in seen:
-                self.report(
-                    rule.span,
-                    "W202",
-                    f"this rule repeats the rule on line {seen[key].span.line}",
-                    "remove one of the two",
-                )
+                self.report(rule.span, M.DUPLICATE_RULE, line=seen[key].span.line)
             else:
                 seen[key] = rule
 
@@ -48,33 +39,18 @@ class Lints(CheckerState):
         used_types = {arg.value for decl in self.declarations() for arg in decl.signature.arg_types}
         for name, decl in self.types.items():
             if name not in used_types and name not in self.unparsed_names:
-                self.report(
-                    decl.name_span,
-                    "W203",
-                    f"type `{name}` is never used",
-                    "remove it, or use it in a declaration",
-                )
+                self.report(decl.name_span, M.UNUSED_TYPE, name=name)
         for info in self.predicates.values():
             if info.name in self.unparsed_names:
                 continue
             if info.kind == "valuation" and info.name not in used_in_bodies:
-                self.report(
-                    info.span,
-                    "W203",
-                    f"valuation `{info.name}` is never used in a rule or goal",
-                    "remove the declaration, or use it in a rule body or an option's goal",
-                )
+                self.report(info.span, M.UNUSED_VALUATION, name=info.name)
             if info.kind in ("action", "option") and info.name not in heads:
                 if info.kind == "option" and self.option_parent(info.name) is not None:
                     continue
                 if self.meta == "neural":  # a neural meta policy chooses among the heads itself
                     continue
-                self.report(
-                    info.span,
-                    "W204",
-                    f"no rule derives the {info.kind} head `{info.name}`, so it is never chosen",
-                    f"add a rule `{info.name}(...) :- ...`, or remove the declaration",
-                )
+                self.report(info.span, M.NEVER_CHOSEN, kind=info.kind, name=info.name)
 
 
 def _canonical_rule(rule: ast.Rule) -> tuple:

@@ -9,6 +9,7 @@ from nudge_dsl.graphs import strongly_connected_components
 from nudge_dsl.suggest import did_you_mean, variable_lookalike
 from nudge_dsl.type_inference import infer_derived_types
 
+from . import messages as M
 from .state import CheckerState
 from .wording import a_type, counted, known_list
 
@@ -31,22 +32,13 @@ class RuleChecks(CheckerState):
             for position, type_name in enumerate(info.types, start=1):
                 if type_name is None and (info.name, position) not in self.unsafe_head_positions:
                     self.report(
-                        info.span,
-                        "E120",
-                        f"the type of argument {position} of `{info.name}` cannot be inferred",
-                        "bind the argument in a rule body through a declared predicate, "
-                        "or write a constant",
+                        info.span, M.UNINFERRED_TYPE, position=position, predicate=info.name
                     )
 
     def check_rule(self, rule: ast.Rule) -> set[str]:
         """Check one rule; returns its unsafe variables, which lints do not call singletons."""
         if rule.weight is not None and not 0.0 <= rule.weight <= 1.0:
-            self.report(
-                rule.weight_span,
-                "E114",
-                f"rule weight {rule.weight:g} is outside [0, 1]",
-                "weights are probabilities; the learned-rule printer writes them the same way",
-            )
+            self.report(rule.weight_span, M.WEIGHT_RANGE, weight=rule.weight)
         self.check_head(rule)
         atoms_known = all(self.check_atom(literal.atom) for literal in rule.body)
         head_known = self.check_arity(rule.head)
@@ -57,20 +49,14 @@ class RuleChecks(CheckerState):
     def check_head(self, rule: ast.Rule) -> None:
         info = self.predicates[rule.head.predicate]
         if info.kind == "valuation":
-            self.report(
-                rule.head.name_span,
-                "E115",
-                f"`{rule.head.predicate}` is a valuation predicate; rules cannot derive it",
-                "rename the head, or remove the `valuation` declaration to make it derived",
-            )
+            self.report(rule.head.name_span, M.DERIVES_VALUATION, predicate=rule.head.predicate)
         parent = self.option_parent(rule.head.predicate)
         if info.kind == "option" and parent is not None and parent not in self.cyclic_options:
             self.report(
                 rule.head.name_span,
-                "E118",
-                f"option `{rule.head.predicate}` is chosen by the neural option `{parent}`, "
-                "so this rule has no effect",
-                f"remove the rule, or remove `{rule.head.predicate}` from `{parent}`'s choices",
+                M.RULE_FOR_NEURAL_CHOICE,
+                option=rule.head.predicate,
+                parent=parent,
             )
 
     def check_atom(self, atom: ast.Atom) -> bool:
@@ -79,9 +65,9 @@ class RuleChecks(CheckerState):
             if atom.predicate not in self.unparsed_names:
                 self.report(
                     atom.name_span,
-                    "E101",
-                    f"undefined predicate `{atom.indicator}`",
-                    did_you_mean(atom.predicate, self.predicates)
+                    M.UNDEFINED_PREDICATE,
+                    indicator=atom.indicator,
+                    suggestion=did_you_mean(atom.predicate, self.predicates)
                     or f"declare it (`:- valuation {atom.predicate}(...)`.) or give it a rule",
                 )
             return False
@@ -94,10 +80,13 @@ class RuleChecks(CheckerState):
         where = "declared" if info.declaration is not None else "first used"
         self.report(
             atom.span,
-            "E102",
-            f"`{atom.predicate}` takes {counted(info.arity, 'argument')}, "
-            f"but {counted(atom.arity, 'is', 'are')} given",
-            f"`{info.name}/{info.arity}` is {where} on line {info.span.line}",
+            M.ARITY,
+            predicate=atom.predicate,
+            expected=counted(info.arity, "argument"),
+            given=counted(atom.arity, "is", "are"),
+            indicator=f"{info.name}/{info.arity}",
+            where=where,
+            line=info.span.line,
         )
         return False
 
@@ -130,12 +119,15 @@ class RuleChecks(CheckerState):
                     self.dead_rules.add(owner)
                     self.report(
                         arg.span,
-                        "E103",
-                        f"`{arg.name}` is {a_type(expected)} as argument {position} of "
-                        f"`{atom.predicate}` but {a_type(seen_type)} as argument "
-                        f"{seen_position} of "
-                        f"`{seen_atom.predicate}`, so {outcome}",
-                        "no constant has both types; use separate variables or fix a declaration",
+                        M.VARIABLE_TYPES_CLASH,
+                        variable=arg.name,
+                        expected=a_type(expected),
+                        position=position,
+                        predicate=atom.predicate,
+                        seen=a_type(seen_type),
+                        seen_position=seen_position,
+                        seen_predicate=seen_atom.predicate,
+                        outcome=outcome,
                     )
 
     def check_constant(
@@ -155,15 +147,19 @@ class RuleChecks(CheckerState):
                 else did_you_mean(constant.name, self.constant_types)
                 or "declare it in a type: `:- type t = [...]`."
             )
-            self.report(constant.span, "E105", f"unknown constant `{constant.name}`", hint)
+            self.report(constant.span, M.UNKNOWN_CONSTANT, constant=constant.name, suggestion=hint)
             return False
         if expected is not None and actual != expected:
             self.report(
                 constant.span,
-                "E103",
-                f"`{constant.name}` is {a_type(actual)}, but argument {position} of "
-                f"`{atom.predicate}` is {a_type(expected)}, so {outcome}",
-                known_list(
+                M.CONSTANT_TYPE,
+                constant=constant.name,
+                actual=a_type(actual),
+                position=position,
+                predicate=atom.predicate,
+                expected=a_type(expected),
+                outcome=outcome,
+                constants=known_list(
                     f"`{expected}` constants", [c.name for c in self.types[expected].constants]
                 ),
             )
@@ -209,10 +205,7 @@ class RuleChecks(CheckerState):
                     "positive body atom"
                 )
             self.report(
-                variable.span,
-                "E104",
-                f"variable `{variable.name}` in {where} is not bound by a positive body atom",
-                hint,
+                variable.span, M.UNSAFE_VARIABLE, variable=variable.name, where=where, hint=hint
             )
         return reported
 
@@ -230,9 +223,4 @@ class RuleChecks(CheckerState):
                 cycle = component.get(head)
                 if literal.negated and cycle == component.get(body) and cycle not in reported:
                     reported.add(cycle)
-                    self.report(
-                        literal.span,
-                        "E107",
-                        f"`{head}` depends on `not {body}`, which depends on `{head}`",
-                        "negation must not take part in a recursive cycle",
-                    )
+                    self.report(literal.span, M.NEGATION_CYCLE, head=head, body=body)

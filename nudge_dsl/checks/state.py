@@ -11,6 +11,8 @@ from nudge_dsl.diagnostics import Diagnostic
 from nudge_dsl.environments import EnvironmentInfo, EnvironmentResolver
 from nudge_dsl.source import SourceFile, Span
 
+from .messages import Message
+
 OPTION_PARTS = ("actor", "critic", "terminator")
 OPTION_KEYWORDS = ("hidden", "checkpoint", "frozen", "bonus", "step_cost", "extrinsic")
 GOAL_KEYWORDS = ("bonus", "step_cost", "extrinsic")  # the intrinsic reward: need `until`
@@ -80,8 +82,9 @@ class CheckerState:
         self.unsafe_head_positions: set[tuple[str, int]] = set()
         self.dead_rules: set[int] = set()
 
-    def report(self, span: Span, code: str, message: str, hint: str | None = None) -> None:
-        self.diagnostics.append(Diagnostic(self.source, span, code, message, hint))
+    def report(self, span: Span, message: Message, **values: object) -> None:
+        text, hint = message.format(values)
+        self.diagnostics.append(Diagnostic(self.source, span, message.code, text, hint))
 
     def symbols(self) -> Symbols:
         types = {name: tuple(c.name for c in decl.constants) for name, decl in self.types.items()}

@@ -141,9 +141,34 @@ def _positive(value: float) -> bool:
     return math.isfinite(value) and value > 0
 
 
-def load(path: Path | None, overrides: dict[str, str] | None = None, **direct) -> TrainConfig:
-    """Defaults, then a TOML file, then `key=value` overrides (`option.clip=0.2`)."""
+# Named schedules: settings over the defaults, under a config file and `--set`.
+PRESETS: dict[str, dict[str, object]] = {
+    # thesis Table 4.1 as written, its option settings (tuned for pretrained options) too
+    "thesis": {
+        "num_envs": 64,
+        "steps_per_update": 512,
+        "epochs": 6,
+        "batch_size": 256,
+        "option.learning_rate": 0.002,
+        "option.entropy": 0.1,
+        "option.half_life": 0.1,
+    },
+}
+
+
+def load(
+    path: Path | None,
+    overrides: dict[str, str] | None = None,
+    preset: str | None = None,
+    **direct,
+) -> TrainConfig:
+    """Defaults, then a preset, then a TOML file, then `key=value` overrides
+    (`option.clip=0.2`), then the command line's own options."""
     config = TrainConfig()
+    if preset is not None:
+        if preset not in PRESETS:
+            raise ConfigError(f"unknown preset `{preset}`: use {' or '.join(PRESETS)}")
+        config = _apply(config, PRESETS[preset], f"preset `{preset}`")
     if path is not None:
         data = read_toml(path)
         data.pop("run", None)  # a run directory's own record, not a setting
