@@ -17,6 +17,7 @@ from nudge_dsl.cli.app import app
 from nudge_dsl.cli.training_commands import status_text
 from nudge_dsl.training import session as sessions
 from nudge_dsl.training.config import load
+from nudge_dsl.training.metrics import logged_rows
 
 ROOT = Path(__file__).resolve().parent.parent
 MEETINGROOM = ROOT / "rules" / "meetingroom.pl"
@@ -131,7 +132,7 @@ def test_metrics_rows_blank_short_or_cut_short(tmp_path: Path, trained_run: Path
     metrics = run / "metrics.csv"
     lines = metrics.read_text().splitlines(keepends=True)
     metrics.write_text("".join([*lines[:2], "\n", *lines[2:], "\n"]))
-    assert len(sessions._logged_rows(metrics)) == len(lines) - 1
+    assert len(logged_rows(metrics)) == len(lines) - 1
     metrics.write_text("".join([*lines[:2], "1,512\n"]))
     fails("train", "--resume", run, phrase="metrics.csv:3: 2 values where the header names")
     metrics.write_text("update,ste")  # a kill while the header was written

@@ -1,17 +1,17 @@
-"""A training session on disk: the run directory, checkpoints, metrics and resume.
+"""A training session on disk: the run directory, its checkpoints, resume, and the
+training loop that writes them.
 
-A run directory holds `config.toml` (resolved), the rule file, `metrics.csv` (and
-`tensorboard/` when the package is installed), and
-`checkpoints/latest.pt` and `best.pt`, written atomically (temporary file, then rename)
-in a `torch.load(weights_only=True)`-safe format: tensors, numbers and strings only.
+A run directory holds `config.toml` (resolved), the rule file, `metrics.csv`
+(`metrics.py`; and `tensorboard/` when the package is installed), and
+`checkpoints/latest.pt` and `best.pt`, written atomically in a
+`torch.load(weights_only=True)`-safe format: the trainer's own `state_dict()` (the
+trainer owns its state; this module only writes it) and the run's best evaluation.
 """
 
 from __future__ import annotations
 
 import contextlib
-import csv
 import math
-import os
 import shutil
 import time
 from collections.abc import Callable
@@ -39,6 +39,7 @@ from . import config as configuration
 from .board import open_board
 from .config import TrainConfig
 from .evaluation_plan import EvaluationPlan, plan_evaluations
+from .metrics import append_metrics, trim_metrics
 from .optionppo import OptionPPO, StateMismatch, TrainingError, run
 
 CHECKPOINT_FORMAT = 4  # 3: one meta param group; 4: the trainer's own state_dict
@@ -269,79 +270,8 @@ def resume(directory: Path, total_steps: int | None = None, threads: int | None 
     # the run checkpoint holds every weight, so option checkpoints are not read again
     session = build(rule_file, config, directory, env_keywords, resuming=True)
     load_checkpoint(session, latest)
-    _trim_metrics(directory / "metrics.csv", session.trainer.update)
+    trim_metrics(directory / "metrics.csv", session.trainer.update)
     return session
-
-
-def metric_rows(directory: Path) -> list[dict]:
-    """A run's metrics.csv as rows of numbers (NaN where a figure is undefined)."""
-    rows = []
-    for row in _logged_rows(directory / "metrics.csv"):
-        row.pop("__line__")
-        rows.append({key: float(value) if value else math.nan for key, value in row.items()})
-    return rows
-
-
-def _logged_rows(path: Path, upto: int | None = None) -> list[dict]:
-    """metrics.csv as rows with their line numbers; with `upto`, only the rows up to that
-    update (what follows reruns, whatever it holds); a row cut short by a kill is dropped."""
-    lines = _metric_lines(path)
-    if not lines:
-        return []
-    header = next(csv.reader(lines[:1]))
-    rows = []
-    for number, line in enumerate(lines[1:], start=2):
-        if upto is not None and rows and int(rows[-1]["update"]) >= upto:
-            break
-        if not line.strip():
-            continue
-        values = next(csv.reader([line]))
-        row = {**dict(zip(header, values, strict=False)), "__line__": number}
-        if upto is not None and _update_after(row, upto):
-            break
-        _number(row, "update", path, integer=True)
-        if len(values) != len(header):
-            raise SessionError(
-                f"{path}:{number}: {len(values)} values where the header names {len(header)}; "
-                "delete or mend that line"
-            )
-        rows.append(row)
-    return rows
-
-
-def _update_after(row: dict, upto: int) -> bool:
-    try:
-        return int(row.get("update", "")) > upto
-    except ValueError:
-        return False  # not a number: reported as such, since it comes before the checkpoint
-
-
-def _metric_lines(path: Path) -> list[str]:
-    """The whole lines of metrics.csv; the last one is dropped when a kill cut it short."""
-    if not path.is_file():
-        return []
-    lines = _read_text(path).splitlines(keepends=True)
-    if lines and not lines[-1].endswith("\n"):
-        lines.pop()  # the write a kill interrupted; that update reruns
-    return lines
-
-
-def _number(row: dict, column: str, path: Path, integer: bool = False) -> float:
-    text = row.get(column)
-    try:
-        if text == "" and not integer:
-            return math.nan
-        return int(text) if integer else float(text)
-    except (TypeError, ValueError):
-        raise SessionError(
-            f"{path}:{row['__line__']}: `{text}` in column `{column}` is not a number; "
-            "delete or mend that line"
-        ) from None
-
-
-def _read_text(path: Path) -> str:
-    """Bytes that are not UTF-8 read as U+FFFD: reported only in a row that is kept."""
-    return path.read_bytes().decode("utf-8", "replace")
 
 
 CHECKPOINTS = ("best", "latest")
@@ -363,20 +293,6 @@ def open_run(directory: Path, checkpoint: str = "best", threads: int | None = No
     session = build(rule_file, config, directory, env_keywords, resuming=True, reading=True)
     load_checkpoint(session, path, agent_only=True)
     return session
-
-
-def _trim_metrics(path: Path, update: int) -> None:
-    """Drop rows logged after the checkpoint (a kill between checkpoints): they rerun."""
-    if not path.is_file():
-        return
-    lines = _metric_lines(path)
-    kept = _logged_rows(path, upto=update)
-    text = "".join(lines[:1] + [lines[r["__line__"] - 1] for r in kept])
-    try:
-        with atomic_write(path) as handle:
-            handle.write(text)  # no header yet: the next row writes one
-    except OSError as error:
-        raise SessionError(f"cannot rewrite {path} ({error.strerror}); is the disk full?") from None
 
 
 # --- checkpoints --------------------------------------------------------------------------
@@ -512,7 +428,7 @@ def train(session: Session, on_update: Callable[[dict], None] | None = None) -> 
         update, last = session.trainer.update, session.config.updates
         evaluating = plan.evaluates and (plan.due(update) or update == last)  # the end too
         row.update(choose_best() if evaluating else UNEVALUATED)
-        _append_metrics(metrics_path, row, writer_state, durable=due)
+        append_metrics(metrics_path, row, writer_state, durable=due)
         if board is not None:
             board.log(row)
         if due:
@@ -564,23 +480,6 @@ def _choose_best(session: Session) -> dict:
         session.best = score
         save_checkpoint(session, "best.pt")
     return {"eval_success": score[0], "eval_return": score[1]}
-
-
-def _append_metrics(path: Path, row: dict, state: dict, durable: bool) -> None:
-    """One row of metrics.csv; `durable` puts it on disk before the checkpoint that counts it."""
-    try:
-        new = not path.exists() or path.stat().st_size == 0
-        with path.open("a", newline="", encoding="utf-8") as handle:
-            fields = state.setdefault("fields", list(row))
-            writer = csv.DictWriter(handle, fieldnames=fields, extrasaction="ignore")
-            if new:
-                writer.writeheader()
-            writer.writerow(row)
-            if durable:
-                handle.flush()
-                os.fsync(handle.fileno())
-    except OSError as error:
-        raise SessionError(f"cannot write {path} ({error.strerror}); is the disk full?") from None
 
 
 def evaluate_run(

@@ -122,6 +122,7 @@ def run_trial(directory: Path, spec: SweepSpec, trial: Trial) -> dict:
     evaluate its best checkpoint on fresh episodes and write evaluation.json."""
     from . import session as sessions
     from .config import load
+    from .metrics import metric_rows
 
     run_dir = directory / TRIALS_DIR / trial.name
     start = time.perf_counter()
@@ -137,7 +138,7 @@ def run_trial(directory: Path, spec: SweepSpec, trial: Trial) -> dict:
         run.close()
     best = sessions.open_run(run_dir, "best", run.config.threads)
     evaluation = sessions.evaluate_run(best, spec.eval_episodes) if spec.eval_episodes else None
-    rows = sessions.metric_rows(run_dir)
+    rows = metric_rows(run_dir)
     result = {
         "trial": trial.name,
         "variant": trial.variant.name,
