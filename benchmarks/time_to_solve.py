@@ -6,7 +6,8 @@ clock and evaluates the current weights on 100 fresh episodes (sampled, as `nudg
 does). The time to solve is the training time up to the first evaluation at or above
 the target; the evaluations' own time is reported apart. Each run's budget (`total_steps`,
 which sets the learning-rate decay) is `--budget`; a run that has not solved within it,
-or within `--cap` seconds of training, counts as not solved (its time shows as `>cap`).
+or within `--cap` seconds of training, counts as not solved (its time shows as `>` the
+training seconds it spent).
 
     python benchmarks/time_to_solve.py [--seeds 0 1 2] [--cap 300] [--check 3]
     python benchmarks/time_to_solve.py --schedule wide "num_envs=256 steps_per_update=4096"
@@ -57,7 +58,7 @@ def solve(
     config = load(None, settings, preset=preset, seed=seed)  # the budget sets the lr decay
     cap, check = args.cap, args.check
     with tempfile.TemporaryDirectory() as folder:
-        session = sessions.create(RULE_FILE, config, Path(folder))
+        session = sessions.create(args.rule_file, config, Path(folder))
         trainer = session.trainer
         clock = {"training": 0.0, "evaluating": 0.0, "since_check": 0.0, "best": 0.0}
         last = [time.perf_counter()]
@@ -108,6 +109,7 @@ def main() -> None:
     parser.add_argument("--cap", type=float, default=300.0, help="training seconds per run")
     parser.add_argument("--check", type=float, default=3.0, help="training seconds per check")
     parser.add_argument("--budget", type=int, default=1_000_000, help="total_steps of each run")
+    parser.add_argument("--rule-file", type=Path, default=RULE_FILE, help="a MeetingRoom 1×4 file")
     parser.add_argument(
         "--schedule", nargs=2, action="append", metavar=("NAME", "SETTINGS"), default=None,
         help='instead of the default and the presets: a named "key=value ..." schedule',
@@ -131,13 +133,13 @@ def main() -> None:
         for name, preset, overrides in schedules:
             outcome = solve(name, preset, overrides, seed, args)
             outcomes.setdefault(name, []).append(outcome)
-            shown = f"{outcome.training_s:.1f}" if outcome.solved else f">{args.cap:g}"
+            shown = f"{outcome.training_s:.1f}" if outcome.solved else f">{outcome.training_s:.0f}"
             print(
                 f"{name:<12}{seed:>5}{'yes' if outcome.solved else 'no':>8}{shown:>10}"
                 f"{outcome.steps:>11,}{outcome.success:>9.0%}{outcome.evaluating_s:>8.1f}",
                 flush=True,
             )
-    print("\nmedian wall seconds to solve (training only; a run not solved counts as the cap)")
+    print("\nmedian wall seconds to solve (training only; a run not solved counts as never)")
     reference = None
     for name, runs in outcomes.items():
         times = [o.training_s if o.solved else math.inf for o in runs]
@@ -145,7 +147,7 @@ def main() -> None:
         steps = statistics.median(o.steps for o in runs)
         reference = reference or median
         ratio = "" if not math.isfinite(median) else f"   {reference / median:.1f}× the default"
-        shown = f"{median:.1f} s" if math.isfinite(median) else f">{args.cap:g} s"
+        shown = f"{median:.1f} s" if math.isfinite(median) else "never"
         solved = sum(o.solved for o in runs)
         print(f"{name:<12}{shown:>10}  {steps:>11,.0f} steps  {solved}/{len(runs)} solved{ratio}")
 

@@ -1,7 +1,9 @@
 """End-to-end training steps per second on MeetingRoom 1×4, side by side in one run:
-ω-NUDGE, NUDGE flat and neural flat PPO (this toolkit), and Stable-Baselines3 PPO
-(MLP 64×64, the thesis's update schedule: 512 steps per update, batches of 256, 6
-epochs) on the same vector environment. Needs the `bench` extra (stable-baselines3).
+ω-NUDGE (at the default schedule and `--preset fast`), NUDGE flat and neural flat PPO
+(this toolkit), and Stable-Baselines3 PPO (MLP 64×64, the thesis's update schedule: 512
+steps per update, batches of 256, 6 epochs) on the same vector environment where the
+`bench` extra (stable-baselines3) is installed; each against the thesis's own code as
+quoted (it is not installed here).
 
     python benchmarks/train_throughput.py [--steps 60000] [--envs 64] [--rounds 3]
 
@@ -32,10 +34,16 @@ from nudge_dsl.training.config import load
 ROOT = Path(__file__).resolve().parent.parent
 THESIS = {"n_buildings": 1, "n_floors": 4}
 BASELINE = "Stable-Baselines3 PPO (MLP 64)"
+THESIS_CODE = 95.6  # steps/s of MaggiR/logic-options' logic agent, CPU, one thread, one env
+THESIS_SOURCE = "MaggiR/logic-options on CPU with one thread, as issue 24 measured it"
 
 
-def ours(rule_file: str, meta: str, steps: int, envs: int, folder: Path) -> float:
-    config = load(None, None, total_steps=steps, num_envs=envs, meta=meta, checkpoint_every=10**9)
+def ours(
+    rule_file: str, meta: str, preset: str | None, steps: int, envs: int, folder: Path
+) -> float:
+    chosen = {"num_envs": envs} if preset is None else {}  # a preset brings its own count
+    settings = {"total_steps": steps, "meta": meta, "checkpoint_every": 10**9, **chosen}
+    config = load(None, None, preset, **settings)
     run = sessions.create(ROOT / rule_file, config, folder)
     start = time.perf_counter()
     sessions.train(run)
@@ -179,9 +187,10 @@ def main() -> None:
         return
     steps, envs = args.steps or 60_000, args.envs
     contenders = {
-        "ω-NUDGE (rules/meetingroom.pl)": ("rules/meetingroom.pl", "logic"),
-        "NUDGE flat (meetingroom_flat.pl)": ("rules/meetingroom_flat.pl", "logic"),
-        "neural flat PPO (MLP 64)": ("rules/meetingroom_flat.pl", "neural"),
+        "ω-NUDGE (rules/meetingroom.pl)": ("rules/meetingroom.pl", "logic", None),
+        "ω-NUDGE, --preset fast (256 envs)": ("rules/meetingroom.pl", "logic", "fast"),
+        "NUDGE flat (meetingroom_flat.pl)": ("rules/meetingroom_flat.pl", "logic", None),
+        "neural flat PPO (MLP 64)": ("rules/meetingroom_flat.pl", "neural", None),
     }
     try:
         import stable_baselines3  # noqa: F401
@@ -203,14 +212,22 @@ def main() -> None:
     best = {name: max(values) for name, values in rates.items()}
     baseline = best.get(BASELINE)
     print(
-        f"MeetingRoom 1x4, {envs} envs, {steps:,} steps each, 512/256/6, 1 thread, "
-        f"{args.rounds} interleaved rounds"
+        f"MeetingRoom 1x4, {envs} envs (the fast preset: 256), {steps:,} steps each, "
+        f"512/256/6 (fast: 2048/1024/4), 1 thread, {args.rounds} interleaved rounds; "
+        f"{time.strftime('%Y-%m-%d')}"
     )
-    print(f"{'agent':<36} {'best':>9} {'median':>9} {'vs SB3':>8}")
+    print(f"{'agent':<36} {'best':>9} {'median':>9} {'vs SB3':>8} {'vs thesis':>10}")
     for name, values in rates.items():
         ratio = f"{best[name] / baseline:>7.1f}×" if baseline else ""
-        print(f"{name:<36} {best[name]:>9,.0f} {statistics.median(values):>9,.0f} {ratio}")
+        thesis = f"{best[name] / THESIS_CODE:>9.0f}×"
+        print(
+            f"{name:<36} {best[name]:>9,.0f} {statistics.median(values):>9,.0f} {ratio:>8} {thesis}"
+        )
     print("steps/s; vs SB3 compares the best runs (noise only ever slows a run down)")
+    print(
+        f"vs thesis: against the thesis's own code, {THESIS_CODE} steps/s on this CPU "
+        f"({THESIS_SOURCE}); not run here"
+    )
 
 
 if __name__ == "__main__":

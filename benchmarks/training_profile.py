@@ -5,6 +5,7 @@ each part is timed around the agent's own calls during real updates of `nudge tr
 defaults. Milliseconds per environment step (per vector step divided by the envs):
 
     python benchmarks/training_profile.py rules/freeway.pl rules/seaquest.pl [--steps 16384]
+    python benchmarks/training_profile.py rules/meetingroom.pl --envs 16
 """
 
 from __future__ import annotations
@@ -39,8 +40,10 @@ def timed(spent: dict, name: str, function):
     return wrapper
 
 
-def profile(rule_file: Path, steps: int, folder: Path) -> tuple[dict, int, int]:
-    config = load(None, {"eval_budget": "0"}, total_steps=steps)
+def profile(
+    rule_file: Path, steps: int, folder: Path, envs: int | None = None
+) -> tuple[dict, int, int]:
+    config = load(None, {"eval_budget": "0"}, total_steps=steps, num_envs=envs)
     run = sessions.create(rule_file, config, folder, {"vector": "sync"})
     spent: dict[str, float] = defaultdict(float)
     trainer, agent = run.trainer, run.trainer.agent
@@ -67,12 +70,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("rule_files", nargs="+", type=Path)
     parser.add_argument("--steps", type=int, default=16_384)
+    parser.add_argument("--envs", type=int, default=None, help="num_envs (default: the default)")
     args = parser.parse_args()
     torch.set_num_threads(1)
     results = {}
     with tempfile.TemporaryDirectory() as folder:
         for rule_file in args.rule_files:
-            results[rule_file.name] = profile(rule_file, args.steps, Path(folder))
+            results[rule_file.name] = profile(rule_file, args.steps, Path(folder), args.envs)
     names = list(results)
     order = [
         "environment step", *PARTS, "rollout: sampling, hierarchy, bookkeeping",

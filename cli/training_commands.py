@@ -12,12 +12,17 @@ from typing import Annotated
 
 import typer
 
+from nudge_dsl.training.config import PRESETS
+
 from .base import RuleFile, Threads, command, seed_option, user_errors
 
 
 class MetaKind(str, Enum):
     logic = "logic"
     neural = "neural"
+
+
+Preset = Enum("Preset", {name: name for name in PRESETS}, type=str)
 
 
 class VectorKind(str, Enum):
@@ -58,6 +63,10 @@ def train(
         list[str] | None,
         typer.Option("--set", metavar="KEY=VALUE", help="Override one setting: `option.clip=0.2`."),
     ] = None,
+    preset: Annotated[
+        Preset | None,
+        typer.Option(help="A named schedule under --config and --set: `fast`, or `thesis`."),
+    ] = None,
     resume: Annotated[
         Path | None,
         typer.Option(file_okay=False, metavar="RUN_DIR", help="Continue this run directory."),
@@ -96,6 +105,10 @@ def train(
     with user_errors():
         stepping = {"vector": vector.value} if vector else {}
         if resume is not None:
+            if preset is not None:
+                raise typer.BadParameter(
+                    "a run resumes with its own settings (config.toml)", param_hint="--preset"
+                )
             if vector is not None:
                 raise typer.BadParameter(
                     "a run resumes in its own vector mode (config.toml's [environment]): "
@@ -108,6 +121,7 @@ def train(
             chosen = configuration.load(
                 config,
                 overrides,
+                preset.value if preset else None,
                 total_steps=steps,
                 num_envs=envs,
                 seed=seed,

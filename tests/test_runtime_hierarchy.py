@@ -11,7 +11,7 @@ import torch
 
 from nudge_dsl.compiler import CompileOptions, lower_file
 from nudge_dsl.runtime.agent import Agent, AgentError, describe
-from nudge_dsl.runtime.hierarchy import Hierarchy
+from nudge_dsl.runtime.hierarchy import Flat, Hierarchy, levels
 from nudge_dsl.training import session as sessions
 from nudge_dsl.training.config import load
 
@@ -159,3 +159,29 @@ def test_resuming_an_environment_without_state_starts_every_level_afresh(tmp_pat
     trainer = resumed.trainer
     assert trainer.levels.needs.all() and not trainer.resetting.any()
     assert not trainer.episode_length.any() and not trainer.arc_length.any()
+
+
+def test_a_flat_agent_is_one_level_that_ends_every_step() -> None:
+    flat = ROOT / "rules" / "meetingroom_flat.pl"
+    program = lower_file(str(flat))
+    agent = Agent(describe(program, "logic", 58), program, CompileOptions())
+    one = levels(agent, 3)
+    assert isinstance(one, Flat) and one.depth == 1 and one.meta_needed.all()
+    taken = one.act(torch.tensor([0, 2, 1]))
+    assert torch.equal(taken.action, agent.choice_actions[torch.tensor([0, 2, 1])])
+    assert taken.option.shape == (3, 1) and taken.decided.all()
+    outputs = one.outputs(torch.zeros(3, 58))
+    ending = one.stop(outputs.betas, torch.zeros(3, dtype=torch.bool), one.goals(None))
+    assert ending.ended.all() and not (ending.goal | ending.timed_out | ending.learned).any()
+    assert one.state_dict() == {}
+    options = lower_file(str(TWO_LEVELS))
+    agent = Agent(describe(options, "logic", 58), options, CompileOptions())
+    assert isinstance(levels(agent, 3), Hierarchy)
+
+
+def test_a_hierarchy_refuses_another_agents_state() -> None:
+    program = lower_file(str(TWO_LEVELS))
+    agent = Agent(describe(program, "logic", 58), program, CompileOptions())
+    state = Hierarchy(agent, 4).state_dict()
+    with pytest.raises(ValueError, match=r"hierarchy `option` holds \(4, 2\)"):
+        Hierarchy(agent, 3).load_state_dict(state)

@@ -14,6 +14,7 @@ from nudge_dsl.cli.app import app
 from nudge_dsl.reports import run_rules
 from nudge_dsl.training import session as sessions
 from nudge_dsl.training.config import ConfigError, TrainConfig, load
+from nudge_dsl.training.metrics import metric_rows
 from nudge_dsl.training.optionppo import TrainingError
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -110,7 +111,38 @@ def test_config_files_and_overrides(tmp_path: Path) -> None:
         load(None, {"epochs": "many"})
 
 
+def test_a_preset_sits_under_the_config_file_and_the_overrides(tmp_path: Path) -> None:
+    fast = load(None, None, "fast")
+    assert (fast.num_envs, fast.steps_per_update, fast.epochs, fast.batch_size) == (
+        256, 2048, 4, 1024,
+    )  # fmt: skip
+    thesis = load(None, None, "thesis")
+    assert (thesis.option.learning_rate, thesis.option.entropy, thesis.option.half_life) == (
+        0.002, 0.1, 0.1,
+    )  # fmt: skip
+    path = tmp_path / "c.toml"
+    path.write_text("epochs = 2\n")
+    assert load(path, {"batch_size": "512"}, "fast", num_envs=128).num_envs == 128
+    assert (load(path, {"batch_size": "512"}, "fast").epochs, load(path, None).epochs) == (2, 2)
+    assert load(path, {"batch_size": "512"}, "fast").batch_size == 512
+    with pytest.raises(ConfigError, match="unknown preset `quick`: use fast or thesis"):
+        load(None, None, "quick")
+
+
 runner = CliRunner()
+
+
+def test_train_with_a_preset_records_its_settings(tmp_path: Path) -> None:
+    out = tmp_path / "runs"
+    result = runner.invoke(
+        app, ["train", str(META), "--preset", "fast", "--steps", "4096", "--out", str(out)]
+    )
+    assert result.exit_code == 0, result.output
+    (run,) = out.iterdir()
+    recorded = load(run / "config.toml")
+    assert (recorded.num_envs, recorded.steps_per_update, recorded.batch_size) == (256, 2048, 1024)
+    again = runner.invoke(app, ["train", "--resume", str(run), "--preset", "fast"])
+    assert again.exit_code == 2 and "resumes with its own settings" in again.output
 
 
 def test_cli_errors_are_one_line(tmp_path: Path) -> None:
@@ -259,3 +291,70 @@ def test_a_rule_file_with_nothing_to_choose_is_refused(tmp_path: Path) -> None:
     path.write_text(":- env meetingroom.\n", encoding="utf-8")
     with pytest.raises(sessions.SessionError, match="nothing to choose among"):
         make(path, tmp_path)
+
+
+# `nudge train` as a user runs it, but it says through a file when update 3 is done and
+# then waits there, so the test can SIGKILL it at that point however loaded the machine.
+WAITS_AFTER_UPDATE_3 = """
+import sys, time
+from pathlib import Path
+from nudge_dsl.training import session
+event, train = Path(sys.argv.pop(1)), session.train
+def waiting(run, on_update=None):
+    def hook(row):
+        if on_update is not None:
+            on_update(row)
+        if row["update"] == 3:
+            event.touch()
+            while True:
+                time.sleep(0.01)
+    return train(run, hook)
+session.train = waiting
+from nudge_dsl.cli.app import main
+sys.argv[0] = "nudge"
+main()
+"""
+
+
+@pytest.mark.parametrize("preset", [None, "fast"], ids=["default", "fast"])
+def test_a_sigkilled_run_resumes_exactly(tmp_path: Path, preset: str | None) -> None:
+    """Killed after update 3 with its checkpoint at update 2, resumed to the end: the same
+    weights and metrics as a run never broken."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    updates = 5
+    per_update = load(None, None, preset).steps_per_update
+    train = ["train", str(META), "--steps", str(updates * per_update), "--set", "evaluations=0"]
+    train += ["--set", "checkpoint_every=2", *(["--preset", preset] if preset else [])]
+    event = tmp_path / "update-3"
+    command = [sys.executable, "-c", WAITS_AFTER_UPDATE_3, str(event), *train]
+    killed = subprocess.Popen([*command, "--out", str(tmp_path / "killed")], text=True,
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT)  # fmt: skip
+    deadline = time.monotonic() + 600
+    while not event.exists() and killed.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    assert event.exists(), killed.communicate(timeout=60)[0]
+    killed.send_signal(signal.SIGKILL)
+    killed.wait(timeout=60)
+    (directory,) = (tmp_path / "killed").iterdir()
+    assert (
+        torch.load(directory / "checkpoints" / "latest.pt", weights_only=True)["trainer"][
+            "progress"
+        ]["update"]
+        == 2
+    )
+    resumed = runner.invoke(app, ["train", "--resume", str(directory)])
+    assert resumed.exit_code == 0, resumed.output
+    straight = runner.invoke(app, [*train, "--out", str(tmp_path / "straight")])
+    assert straight.exit_code == 0, straight.output
+    (unbroken,) = (tmp_path / "straight").iterdir()
+    steady = lambda rows: [{k: v for k, v in r.items() if k != "steps_per_s"} for r in rows]  # noqa: E731
+    assert repr(steady(metric_rows(directory))) == repr(steady(metric_rows(unbroken)))
+    assert len(metric_rows(directory)) == updates
+    mine = sessions.open_run(directory, "latest").trainer.agent.state_dict()
+    theirs = sessions.open_run(unbroken, "latest").trainer.agent.state_dict()
+    assert mine.keys() == theirs.keys()
+    assert all(torch.equal(mine[key], theirs[key]) for key in mine)
