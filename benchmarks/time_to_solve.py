@@ -140,13 +140,16 @@ def main() -> None:
                 flush=True,
             )
     print("\nmedian wall seconds to solve (training only; a run not solved counts as never)")
-    reference = None
+    medians = {
+        name: statistics.median(o.training_s if o.solved else math.inf for o in runs)
+        for name, runs in outcomes.items()
+    }
+    reference = medians.get("default", math.inf)
     for name, runs in outcomes.items():
-        times = [o.training_s if o.solved else math.inf for o in runs]
-        median = statistics.median(times)
+        median = medians[name]
         steps = statistics.median(o.steps for o in runs)
-        reference = reference or median
-        ratio = "" if not math.isfinite(median) else f"   {reference / median:.1f}× the default"
+        known = math.isfinite(median) and math.isfinite(reference)
+        ratio = f"   {reference / median:.1f}× the default" if known else ""
         shown = f"{median:.1f} s" if math.isfinite(median) else "never"
         solved = sum(o.solved for o in runs)
         print(f"{name:<12}{shown:>10}  {steps:>11,.0f} steps  {solved}/{len(runs)} solved{ratio}")

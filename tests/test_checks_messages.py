@@ -28,7 +28,18 @@ def test_a_message_fills_exactly_its_fields() -> None:
 
 
 def test_an_empty_hint_is_no_hint() -> None:
-    assert M.UNDEFINED_PREDICATE.format({"indicator": "p/1", "suggestion": ""})[1] is None
+    for nothing in ("", None):  # `known_list` gives None for an empty list
+        assert M.UNDEFINED_PREDICATE.format({"indicator": "p/1", "suggestion": nothing})[1] is None
+
+
+def test_a_hint_a_checker_has_none_for_reads_as_no_hint(tmp_path: Path) -> None:
+    from nudge_dsl.checks import check_source
+    from nudge_dsl.source import SourceFile
+
+    text = ":- type t = [].\n:- type u = [c].\n:- valuation p(t).\nq :- p(c).\n"
+    result = check_source(SourceFile("empty.pl", text))
+    (mismatch,) = [d for d in result.diagnostics if d.code == "E103"]
+    assert mismatch.hint is None and "None" not in mismatch.message
 
 
 def test_a_message_needs_a_known_code_and_named_fields() -> None:

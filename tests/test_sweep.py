@@ -276,7 +276,9 @@ def test_ctrl_c_marks_the_running_trial_interrupted_and_resume_finishes_it_exact
     deadline = time.monotonic() + 600
     while not event.exists() and driver.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
-    assert event.exists(), driver.communicate(timeout=60)[0]
+    if not event.exists():
+        driver.kill()
+        pytest.fail(driver.communicate(timeout=60)[0])
     driver.send_signal(signal.SIGINT)
     output, _ = driver.communicate(timeout=120)
     assert driver.returncode == 1 and "nudge sweep --resume" in output, output

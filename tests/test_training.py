@@ -328,7 +328,8 @@ def test_a_sigkilled_run_resumes_exactly(tmp_path: Path, preset: str | None) -> 
     updates = 5
     per_update = load(None, None, preset).steps_per_update
     train = ["train", str(META), "--steps", str(updates * per_update), "--set", "evaluations=0"]
-    train += ["--set", "checkpoint_every=2", *(["--preset", preset] if preset else [])]
+    train += ["--set", "checkpoint_every=2", "--set", "checkpoint_seconds=1e9"]  # by updates only
+    train += ["--preset", preset] if preset else []
     event = tmp_path / "update-3"
     command = [sys.executable, "-c", WAITS_AFTER_UPDATE_3, str(event), *train]
     killed = subprocess.Popen([*command, "--out", str(tmp_path / "killed")], text=True,
@@ -336,8 +337,8 @@ def test_a_sigkilled_run_resumes_exactly(tmp_path: Path, preset: str | None) -> 
     deadline = time.monotonic() + 600
     while not event.exists() and killed.poll() is None and time.monotonic() < deadline:
         time.sleep(0.02)
-    assert event.exists(), killed.communicate(timeout=60)[0]
     killed.send_signal(signal.SIGKILL)
+    assert event.exists(), killed.communicate(timeout=60)[0]
     killed.wait(timeout=60)
     (directory,) = (tmp_path / "killed").iterdir()
     assert (

@@ -111,18 +111,41 @@ def test_another_agent_is_a_mismatch(tmp_path: Path) -> None:
         flat.trainer.load_state_dict(options.trainer.state_dict())
 
 
-def test_the_rollout_is_written_in_place(tmp_path: Path) -> None:
-    """Every buffer is filled at every step: nothing of `Rollout.empty` is left unwritten."""
-    session = trained("meetingroom_two_levels.pl", tmp_path, seed=0, updates=0)
-    rollout = session.trainer.collect()
+def poisoned(flag: bool):
+    """`Rollout.empty` with every buffer filled with what no step writes: NaN, -7, `flag`."""
+    empty = Rollout.empty.__func__
+
+    def make(cls, *args, **kwargs):
+        rollout = empty(cls, *args, **kwargs)
+        for field in dataclasses.fields(Rollout):
+            value = getattr(rollout, field.name)
+            floating, boolean = value.is_floating_point(), value.dtype == torch.bool
+            value.fill_(flag if boolean else math.nan if floating else -7)
+        return rollout
+
+    return classmethod(make)
+
+
+def test_the_rollout_is_written_in_place(tmp_path: Path, monkeypatch) -> None:
+    """Every element of every buffer is written: floats lose their NaN, integers their -7,
+    and booleans come out the same whether the buffers started True or False."""
+    rollouts = []
+    for flag in (True, False):
+        monkeypatch.setattr(Rollout, "empty", poisoned(flag))
+        session = trained("meetingroom_two_levels.pl", tmp_path / str(flag), seed=0, updates=0)
+        rollouts.append(session.trainer.collect())
+        session.close()
     config = session.trainer.config
     for field in dataclasses.fields(Rollout):
-        value = getattr(rollout, field.name)
+        first, second = (getattr(r, field.name) for r in rollouts)
         steps = config.rollout_length + (field.name == "meta_value")
-        assert value.shape[:2] == (steps, config.num_envs), field.name
-        if value.is_floating_point():
-            assert torch.isfinite(value).all(), field.name
-    assert rollout.option.shape[2] == 2 and not rollout.obs.is_inference()
+        assert first.shape[:2] == (steps, config.num_envs), field.name
+        if first.is_floating_point():
+            assert torch.isfinite(first).all(), field.name
+        elif first.dtype != torch.bool:
+            assert (first >= 0).all(), field.name
+        assert torch.equal(first, second), field.name
+    assert rollouts[0].option.shape[2] == 2 and not rollouts[0].obs.is_inference()
 
 
 def test_run_reports_training_seconds(tmp_path: Path) -> None:

@@ -30,13 +30,14 @@ class Message:
 
     def format(self, values: dict[str, object]) -> tuple[str, str | None]:
         """The message and its hint (None when empty); TypeError unless `values` fills
-        exactly this message's fields."""
+        exactly this message's fields. A field given None reads as nothing."""
         missing, extra = self.fields - values.keys(), values.keys() - self.fields
         if missing or extra:
             raise TypeError(
                 f"{self.code} `{self.text}`: missing {sorted(missing)}, unexpected {sorted(extra)}"
             )
-        return self.text.format(**values), self.hint.format(**values) or None
+        filled = {name: "" if value is None else value for name, value in values.items()}
+        return self.text.format(**filled), self.hint.format(**filled) or None
 
 
 # --- the environment and keywords ---------------------------------------------------------

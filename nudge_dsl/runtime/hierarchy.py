@@ -80,6 +80,7 @@ class Hierarchy:
         return {name: getattr(self, name).clone() for name in STATE}
 
     def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
+        """All or nothing: ValueError, before any change, for a state of another shape."""
         for name in STATE:
             held, value = getattr(self, name), state[name]
             if value.shape != held.shape or value.dtype != held.dtype:
@@ -87,7 +88,8 @@ class Hierarchy:
                     f"hierarchy `{name}` holds {tuple(value.shape)} {value.dtype}, "
                     f"this agent needs {tuple(held.shape)} {held.dtype}"
                 )
-            setattr(self, name, value.clone())
+        for name in STATE:
+            setattr(self, name, state[name].clone())
 
     def act(self, meta_choice: torch.Tensor, logits: torch.Tensor, greedy: bool = False) -> Step:
         """Run the levels top-down from the meta choice (taken where `meta_needed`);

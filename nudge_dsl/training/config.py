@@ -144,7 +144,7 @@ def _positive(value: float) -> bool:
 # Named schedules: settings over the defaults, under a config file and `--set`.
 PRESETS: dict[str, dict[str, object]] = {
     # 4× the envs and the steps per update, fewer and larger minibatches: MeetingRoom 1×4
-    # solves in fewer steps and a third of the wall time (benchmarks/time_to_solve.py)
+    # solves in 40% of the default's wall time, in as many steps (benchmarks/time_to_solve.py)
     "fast": {"num_envs": 256, "steps_per_update": 2048, "epochs": 4, "batch_size": 1024},
     # thesis Table 4.1 as written, its option settings (tuned for pretrained options) too
     "thesis": {

@@ -530,27 +530,25 @@ class OptionPPO:
     def state_dict(self) -> dict:
         """Everything training needs to go on exactly: weights, optimiser, progress, the
         environments and episodes in flight, the books since the last report, the RNG.
-        Tensors, numbers and strings only, so `torch.load(weights_only=True)` reads it."""
+        Tensors, numbers and strings only, so `torch.load(weights_only=True)` reads it; as
+        torch's own, the weights and the optimiser's moments are the live tensors."""
         env = getattr(self.env, "unwrapped", self.env)
         return {
             "agent": self.agent.state_dict(),
             "optimizer": self.optimizer.state_dict(),
             "reward_norm": self.reward_norm.state_dict(),
             "progress": {"update": self.update, "steps": self.steps},
-            "rollout": {
-                "obs": self.obs,
-                "choice": self.choice,
-                "resetting": self.resetting,
-                "discounted": self.discounted,
+            "rollout": {  # copies: the trainer goes on changing its own
+                "obs": self.obs.clone(),
+                "choice": self.choice.clone(),
+                "resetting": self.resetting.clone(),
+                "discounted": self.discounted.clone(),
                 "episode_return": torch.from_numpy(self.episode_return.copy()),
                 "episode_length": torch.from_numpy(self.episode_length.copy()),
                 "arc_length": torch.from_numpy(self.arc_length.copy()),
             },
             "levels": self.levels.state_dict(),
-            "statistics": {
-                name: torch.from_numpy(value.copy()) if isinstance(value, np.ndarray) else value
-                for name, value in vars(self.stats).items()
-            },
+            "statistics": {name: _saved(value) for name, value in vars(self.stats).items()},
             "env": env.state_dict() if hasattr(env, "state_dict") else {},
             "rng": torch.get_rng_state(),
         }
@@ -572,18 +570,19 @@ class OptionPPO:
                 f"the checkpoint holds {held} environments and num_envs is {wanted}; "
                 f"set num_envs back to {held} in the run's config.toml to resume"
             )
-        try:
+        try:  # the levels first: they check every shape before they change anything
+            self.levels.load_state_dict(state["levels"])
             self.agent.load_state_dict(state["agent"])
             self.optimizer.load_state_dict(state["optimizer"])
-            self.levels.load_state_dict(state["levels"])
         except (RuntimeError, ValueError, KeyError) as error:
             raise StateMismatch(error) from error
         self.reward_norm.load_state_dict(state["reward_norm"])
         self.update = int(state["progress"]["update"])
         self.steps = int(state["progress"]["steps"])
         rollout = state["rollout"]
-        self.obs, self.choice = rollout["obs"], rollout["choice"]
-        self.resetting, self.discounted = rollout["resetting"], rollout["discounted"]
+        self.obs, self.choice = rollout["obs"].clone(), rollout["choice"].clone()
+        self.resetting = rollout["resetting"].clone()
+        self.discounted = rollout["discounted"].clone()
         self.episode_return = rollout["episode_return"].numpy().copy()
         self.episode_length = rollout["episode_length"].numpy().copy()
         self.arc_length = rollout["arc_length"].numpy().copy()
@@ -598,8 +597,8 @@ class OptionPPO:
             env.load_state_dict(state["env"])
         else:  # its episodes cannot be restored: start fresh ones, with fresh options
             self.start(self.config.seed + self.update)
-            self.resetting.zero_()
-            self.discounted.zero_()
+            self.resetting = torch.zeros_like(self.resetting)
+            self.discounted = torch.zeros_like(self.discounted)
             self.levels.restart(torch.ones(wanted, dtype=torch.bool))
             self.episode_return[:] = 0
             self.episode_length[:] = 0
@@ -634,6 +633,11 @@ class OptionPPO:
                 row[f"{label}_{name}"] = shared
         self.stats = self._fresh_statistics()
         return row
+
+
+def _saved(value):
+    """A copy of one book of `Statistics`, as a tensor or a list."""
+    return torch.from_numpy(value.copy()) if isinstance(value, np.ndarray) else list(value)
 
 
 def _shuffled(batch: dict) -> dict:
