@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 import importlib.util
+import sys
 from pathlib import Path
 
 import pytest
@@ -60,3 +61,29 @@ def trained_run(tmp_path_factory) -> Path:
     run = sessions.create(ROOT / "rules" / "meetingroom.pl", config, tmp_path_factory.mktemp("run"))
     sessions.train(run)
     return run.directory
+
+
+def cli_held_after(update: int) -> list[str]:
+    """`python -c` running the nudge CLI as a user does, except that training, once update
+    `update` is logged, touches the file named by the first argument and waits there: a
+    test can stop it at that point however fast or slow the machine."""
+    script = f"""
+import sys, time
+from pathlib import Path
+from nudge_dsl.training import session
+event, train = Path(sys.argv.pop(1)), session.train
+def held(run, on_update=None):
+    def hook(row):
+        if on_update is not None:
+            on_update(row)
+        if row["update"] == {update}:
+            event.touch()
+            while True:
+                time.sleep(0.01)
+    return train(run, hook)
+session.train = held
+from nudge_dsl.cli.app import main
+sys.argv[0] = "nudge"
+main()
+"""
+    return [sys.executable, "-c", script]

@@ -56,7 +56,8 @@ def test_every_code_but_the_parsers_has_a_message() -> None:
 def test_every_message_is_used_and_no_code_is_written_out_elsewhere() -> None:
     sources = {p.name: p.read_text() for p in CHECKS.glob("*.py") if p.name != "messages.py"}
     text = "\n".join(sources.values())
-    unused = [name for name in DECLARED if not re.search(rf"\bM\.{name}\b", text)]
+    text += (CHECKS.parent / "runtime" / "factories.py").read_text()  # NO_ENV_TO_TRAIN
+    unused = [name for name in DECLARED if not re.search(rf"\b(M\.)?{name}\b", text)]
     assert unused == []
     for name, source in sources.items():
         assert not re.findall(r"\"[EW]\d{3}\"", source), name

@@ -19,6 +19,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from conftest import cli_held_after
 from nudge_dsl.cli.app import app
 from nudge_dsl.training.config import ConfigError
 from nudge_dsl.training.sweep import create_sweep, open_sweep, read_records, run_sweep
@@ -241,28 +242,6 @@ def test_settings_the_sweep_owns_are_refused(tmp_path: Path, extra: str, message
         read_sweep(sweep_file(tmp_path, text=TINY.replace("seeds = [0, 1]", "seeds = [0, 0]")))
 
 
-# `nudge sweep` as a user runs it, but the trial holds after its first update, having
-# said so through a file: the test interrupts it there, however fast or slow the machine.
-HELD_AFTER_FIRST_UPDATE = """
-import sys, time
-from pathlib import Path
-from nudge_dsl.training import session
-event, train = Path(sys.argv.pop(1)), session.train
-def held(run, on_update=None):
-    def hook(row):
-        if on_update is not None:
-            on_update(row)
-        event.touch()
-        while True:
-            time.sleep(0.01)
-    return train(run, hook)
-session.train = held
-from nudge_dsl.cli.app import main
-sys.argv[0] = "nudge"
-main()
-"""
-
-
 def test_ctrl_c_marks_the_running_trial_interrupted_and_resume_finishes_it_exactly(
     tmp_path: Path,
 ) -> None:
@@ -270,7 +249,7 @@ def test_ctrl_c_marks_the_running_trial_interrupted_and_resume_finishes_it_exact
     path = sweep_file(tmp_path, steps=6144, text=one_trial)
     directory = create_sweep(path, tmp_path / "stopped")
     event = tmp_path / "first-update"
-    command = [sys.executable, "-c", HELD_AFTER_FIRST_UPDATE, str(event)]
+    command = [*cli_held_after(1), str(event)]  # the trial says when update 1 is done
     command += ["sweep", "--resume", str(directory), "--backend", "serial"]
     driver = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     deadline = time.monotonic() + 600

@@ -10,6 +10,7 @@ import pytest
 import torch
 from typer.testing import CliRunner
 
+from conftest import cli_held_after
 from nudge_dsl.cli.app import app
 from nudge_dsl.reports import run_rules
 from nudge_dsl.training import session as sessions
@@ -293,36 +294,12 @@ def test_a_rule_file_with_nothing_to_choose_is_refused(tmp_path: Path) -> None:
         make(path, tmp_path)
 
 
-# `nudge train` as a user runs it, but it says through a file when update 3 is done and
-# then waits there, so the test can SIGKILL it at that point however loaded the machine.
-WAITS_AFTER_UPDATE_3 = """
-import sys, time
-from pathlib import Path
-from nudge_dsl.training import session
-event, train = Path(sys.argv.pop(1)), session.train
-def waiting(run, on_update=None):
-    def hook(row):
-        if on_update is not None:
-            on_update(row)
-        if row["update"] == 3:
-            event.touch()
-            while True:
-                time.sleep(0.01)
-    return train(run, hook)
-session.train = waiting
-from nudge_dsl.cli.app import main
-sys.argv[0] = "nudge"
-main()
-"""
-
-
 @pytest.mark.parametrize("preset", [None, "fast"], ids=["default", "fast"])
 def test_a_sigkilled_run_resumes_exactly(tmp_path: Path, preset: str | None) -> None:
     """Killed after update 3 with its checkpoint at update 2, resumed to the end: the same
     weights and metrics as a run never broken."""
     import signal
     import subprocess
-    import sys
     import time
 
     updates = 5
@@ -331,7 +308,7 @@ def test_a_sigkilled_run_resumes_exactly(tmp_path: Path, preset: str | None) -> 
     train += ["--set", "checkpoint_every=2", "--set", "checkpoint_seconds=1e9"]  # by updates only
     train += ["--preset", preset] if preset else []
     event = tmp_path / "update-3"
-    command = [sys.executable, "-c", WAITS_AFTER_UPDATE_3, str(event), *train]
+    command = [*cli_held_after(3), str(event), *train]
     killed = subprocess.Popen([*command, "--out", str(tmp_path / "killed")], text=True,
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT)  # fmt: skip
     deadline = time.monotonic() + 600

@@ -45,6 +45,11 @@ class Message:
 SECOND_ENV = Message("E106", "a second `env` declaration", "it is declared on line {line}")
 ENV_NOT_MADE = Message("E111", "environment `{name}`: {problem}")
 UNKNOWN_ENV = Message("E111", "unknown environment `{name}`{problem}", "{suggestion}")
+NO_ENV_TO_TRAIN = Message(  # made by training, which needs what checking does not
+    "E111",
+    "the rule file declares no environment to train in",
+    "declare one at the top, e.g. `:- env meetingroom with n_floors = 4.`",
+)
 ACTIONS_KEYWORD = Message("E116", "{problem}")
 KEYWORD_CHOICE = Message("E116", "`{keyword}` is one of {allowed}", "{description}")
 KEYWORD_TWICE = Message("E116", "keyword `{keyword}` given twice")

@@ -10,10 +10,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 from nudge_dsl import ast
 from nudge_dsl.errors import UserError
 from nudge_dsl.formatter import format_clause, format_program, format_rule
+
+if TYPE_CHECKING:
+    from nudge_dsl.training.session import Session
 
 WEIGHT_DIGITS = 6
 
@@ -103,7 +107,7 @@ class NoRulesError(UserError, ValueError):
     """The run's meta policy is neural: it learned weights, not rules."""
 
 
-def run_weights(session) -> list[float] | None:
+def run_weights(session: Session) -> list[float] | None:
     """The learned weight of each rule of a run's logic meta policy; None for a neural one."""
     from nudge_dsl.runtime.policies import LogicPolicy
 
@@ -111,7 +115,7 @@ def run_weights(session) -> list[float] | None:
     return meta.program.rule_weights.tolist() if isinstance(meta, LogicPolicy) else None
 
 
-def run_rules(session, min_weight: float | None = None, as_json: bool = False):
+def run_rules(session: Session, min_weight: float | None = None, as_json: bool = False):
     """A trained run's program as a rule file with its learned weights (or as data)."""
     from nudge_dsl.bindings import anchor_bindings
 

@@ -13,6 +13,7 @@ import gymnasium as gym
 import nudge_dsl.envs.registration  # noqa: F401  (registers the environments)
 from nudge_dsl import ast
 from nudge_dsl.checks.declarations import plain_value
+from nudge_dsl.checks.messages import NO_ENV_TO_TRAIN
 from nudge_dsl.compiler import CompileError, TypedProgram
 from nudge_dsl.diagnostics import Diagnostic
 from nudge_dsl.environments import COMMON_KEYWORDS
@@ -61,18 +62,9 @@ def require_environment(program: TypedProgram) -> None:
     """Training needs an environment: a located E111 for a rule file that declares none."""
     if program.environment is not None:
         return
-    source = program.source
-    raise CompileError(
-        (
-            Diagnostic(
-                source,
-                source.span_at(0, 0),
-                "E111",
-                "the rule file declares no environment to train in",
-                "declare one at the top, e.g. `:- env meetingroom with n_floors = 4.`",
-            ),
-        )
-    )
+    source, message = program.source, NO_ENV_TO_TRAIN
+    text, hint = message.format({})
+    raise CompileError((Diagnostic(source, source.span_at(0, 0), message.code, text, hint),))
 
 
 def env_constructor_keywords(info, keywords: dict) -> dict:

@@ -155,21 +155,22 @@ class Flat:
         self.meta_needed = torch.ones(count, dtype=torch.bool)
         self.zeros = torch.zeros(count, 1, dtype=torch.long)
         self.ended = torch.ones(count, 1, dtype=torch.bool)
+        self.never = torch.zeros(count, 1, dtype=torch.bool)
+        self.constant = Outputs(None, torch.zeros(count, 1), torch.ones(count, 1))
 
     def outputs(self, obs: torch.Tensor) -> Outputs:
-        n = len(obs)
-        return Outputs(None, torch.zeros(n, 1), torch.ones(n, 1))
+        """No nets: value 0 and β 1, the same tensors every step (nothing writes them)."""
+        return self.constant
 
     def goals(self, obs: torch.Tensor) -> None:
         return None
 
     def act(self, meta_choice: torch.Tensor, logits=None, greedy: bool = False) -> Step:
         action = self.agent.choice_actions[meta_choice]
-        return Step(self.zeros, self.ended, self.zeros, torch.zeros(len(action), 1), action)
+        return Step(self.zeros, self.ended, self.zeros, self.constant.values, action)
 
     def stop(self, betas, done: torch.Tensor, reached=None) -> Ending:
-        never = torch.zeros_like(self.ended)
-        return Ending(self.ended, never, never, never)
+        return Ending(self.ended, self.never, self.never, self.never)
 
     def restart(self, rows: torch.Tensor) -> None:
         """Nothing to restart: every step is a new choice."""
