@@ -198,7 +198,7 @@ def test_pretrain_trains_an_option_on_its_goal_in_a_users_env(tmp_path: Path) ->
     for seed in range(20):
         obs, _ = env.reset(seed=seed)
         for _ in range(20):
-            logits, _ = agent.option_policies(agent.features(torch.as_tensor(obs)[None]))
+            logits, _, _ = agent.option_outputs(agent.features(torch.as_tensor(obs)[None]))
             obs, _, terminated, _, _ = env.step(int(logits[0, 0, :2].argmax()))
             if terminated:
                 reached += 1

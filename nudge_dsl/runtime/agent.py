@@ -271,16 +271,19 @@ class Agent(nn.Module):
         k = len(self.spec.options)
         return self._masked(out[:, :k]), out[:, k : 2 * k, 0], torch.sigmoid(out[:, 2 * k :, 0])
 
-    def option_policies(self, features: torch.Tensor):
-        """Actors and critics only: logits (B, K, A), values (B, K)."""
+    def own_option_policies(self, features: torch.Tensor, option: torch.Tensor):
+        """Each row's own option's actor and critic: logits (B, A), values (B,)."""
         k = len(self.spec.options)
-        out = self.nets(features, slice(0, 2 * k))
-        return self._masked(out[:, :k]), out[:, k:, 0]
+        out = self.nets.own(features, option, slice(0, 2 * k), parts=2)
+        logits = out[:, 0]
+        if self.masked:
+            logits = logits.masked_fill(~self.choice_mask[option], MASKED_LOGIT)
+        return logits, out[:, 1, 0]
 
-    def option_terminations(self, features: torch.Tensor) -> torch.Tensor:
-        """Terminators only: β (B, K)."""
+    def own_option_terminations(self, features: torch.Tensor, option: torch.Tensor):
+        """Each row's own option's β: (B,)."""
         k = len(self.spec.options)
-        return torch.sigmoid(self.nets(features, slice(2 * k, 3 * k))[:, :, 0])
+        return torch.sigmoid(self.nets.own(features, option, slice(2 * k, 3 * k), parts=1)[:, 0, 0])
 
     def goals_reached(self, obs: torch.Tensor) -> torch.Tensor | None:
         """(B, K) bool: which options' goals hold on raw observations; None without goals."""

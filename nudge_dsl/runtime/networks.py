@@ -75,6 +75,28 @@ class OptionMLPs(nn.Module):
             out = torch.baddbmm(bias.unsqueeze(1), torch.tanh(out) if layer else out, weight)
         return out.transpose(0, 1)
 
+    def own(self, x: torch.Tensor, group: torch.Tensor, nets: slice, parts: int) -> torch.Tensor:
+        """Each row through its own group's nets only: (B, inputs) → (B, parts, outputs).
+
+        `nets` holds parts·G nets, part by part (part p of group g is net p·G + g), and
+        row i belongs to group `group[i]`. The rows are packed group by group, padded to
+        the largest group, so a layer costs parts·G·(largest group) rows, not parts·G·B.
+        """
+        weights = [weight[nets] for weight in self.weights]
+        biases = [bias[nets] for bias in self.biases]
+        groups = len(weights[0]) // parts
+        counts = torch.bincount(group, minlength=groups)
+        order = torch.argsort(group, stable=True)
+        rank = torch.empty_like(group)
+        rank[order] = torch.arange(len(group)) - (counts.cumsum(0) - counts)[group[order]]
+        packed = x.new_zeros(groups, int(counts.max()) if len(group) else 0, x.shape[1])
+        packed[group, rank] = x
+        out = packed.repeat(parts, 1, 1)  # (parts·G, M, inputs): every part sees its rows
+        for layer, (weight, bias) in enumerate(zip(weights, biases, strict=True)):
+            out = torch.baddbmm(bias.unsqueeze(1), torch.tanh(out) if layer else out, weight)
+        out = out.view(parts, groups, *out.shape[1:])
+        return out[:, group, rank].transpose(0, 1)
+
 
 class RunningNorm(nn.Module):
     """Running mean and variance of its inputs; normalises and clips to ±clip."""

@@ -490,16 +490,13 @@ class OptionPPO:
             )
         if acting is not None and len(acting["features"]):
             opt = config.option
-            logits, values = agent.option_policies(acting["features"])
-            own = acting["option"].unsqueeze(1)  # each row's option
-            width = logits.shape[2]
-            own_logits = logits.gather(1, own[..., None].expand(-1, 1, width)).squeeze(1)
+            logits, values = agent.own_option_policies(acting["features"], acting["option"])
             advantage = acting["advantage"]
             if config.normalize_advantages:
                 advantage = losses.normalized(advantage)
             terms["option"] = losses.actor_critic_loss(
-                torch.log_softmax(own_logits, dim=1),
-                values.gather(1, own).squeeze(1),
+                torch.log_softmax(logits, dim=1),
+                values,
                 acting["action"],
                 acting["logp"],
                 advantage,
@@ -509,9 +506,8 @@ class OptionPPO:
                 opt.entropy,
             )
             if len(ending["features"]):
-                betas = agent.option_terminations(ending["features"])
                 terms["terminator"] = losses.terminator_loss(
-                    betas.gather(1, ending["option"].unsqueeze(1)).squeeze(1),
+                    agent.own_option_terminations(ending["features"], ending["option"]),
                     ending["beta"],
                     ending["advantage"],
                     config.termination_regularizer,
