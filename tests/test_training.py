@@ -294,6 +294,14 @@ def test_a_rule_file_with_nothing_to_choose_is_refused(tmp_path: Path) -> None:
         make(path, tmp_path)
 
 
+def test_a_logic_policy_with_no_rule_to_read_is_refused(tmp_path: Path) -> None:
+    """Heads without a single rule would train a uniform policy and learn nothing."""
+    rule_file = ROOT / "rules" / "meetingroom_campus_actions.pl"
+    with pytest.raises(sessions.SessionError, match=r"no rule to read .*`--meta neural`"):
+        make(rule_file, tmp_path)
+    make(rule_file, tmp_path, meta="neural").close()  # the baseline it is written for
+
+
 @pytest.mark.parametrize("preset", [None, "fast"], ids=["default", "fast"])
 def test_a_sigkilled_run_resumes_exactly(tmp_path: Path, preset: str | None) -> None:
     """Killed after update 3 with its checkpoint at update 2, resumed to the end: the same

@@ -4,8 +4,16 @@ from __future__ import annotations
 
 import pytest
 import torch
+from hypothesis import given
+from hypothesis import strategies as st
 
-from nudge_dsl.training.advantages import inner_option_targets, option_advantages, smdp_targets
+from nudge_dsl.training.advantages import (
+    importance_weights,
+    inner_option_targets,
+    option_advantages,
+    relabelled_targets,
+    smdp_targets,
+)
 
 
 def column(*values, dtype=torch.float32):
@@ -113,3 +121,36 @@ def test_an_option_over_options_stops_at_termination_and_mixes_with_lambda() -> 
     mixed = inner([0, 8, 0, 4], [0, 0, 0, 2], [0, 1, 0, 1], [0, 0, 0, 1], lam=1.0)
     assert mixed[1] == 1 + 0.5 * mixed[2]  # λ = 1: the option runs on, so its next arc counts
     assert mixed[3] == 1 + 0.5 * 4  # it stopped after t3: U only
+
+
+@given(st.lists(st.floats(-30, 0), min_size=1, max_size=20))
+def test_importance_weights_are_exactly_one_for_the_behaviour_itself(logps) -> None:
+    logp = torch.tensor(logps)
+    assert torch.equal(importance_weights(logp, logp), torch.ones_like(logp))
+
+
+def test_importance_weights_are_truncated_at_one_and_zero_for_an_impossible_action() -> None:
+    target = torch.log(torch.tensor([0.25, 0.8, 0.0]))
+    behaviour = torch.log(torch.tensor([0.5, 0.5, 0.5]))
+    torch.testing.assert_close(importance_weights(target, behaviour), torch.tensor([0.5, 1, 0]))
+
+
+def test_relabelled_targets_are_one_step_v_trace_cut_by_goal_and_termination() -> None:
+    """Three options on two steps of one env; γ = 0.9."""
+    rewards = torch.tensor([[[0.1, 1.1, 0.1]], [[-0.2, -0.2, 0.8]]])
+    values = torch.tensor([[[0.2, 0.3, 0.4]], [[0.5, 0.6, 0.7]]])
+    next_values = torch.tensor([[[0.5, 0.6, 0.7]], [[9.0, 9.0, 9.0]]])
+    goal = torch.tensor([[[False, True, False]], [[False, False, True]]])
+    terminated = torch.tensor([[False], [True]])
+    weights = torch.tensor([[[1.0, 0.5, 1.0]], [[0.0, 0.25, 1.0]]])
+    advantage, target = relabelled_targets(
+        rewards, values, next_values, goal, terminated, weights, gamma=0.9
+    )
+    delta = torch.tensor(
+        [
+            [[0.1 + 0.9 * 0.5 - 0.2, 1.1 - 0.3, 0.1 + 0.9 * 0.7 - 0.4]],  # option 1's goal
+            [[-0.2 - 0.5, -0.2 - 0.6, 0.8 - 0.7]],  # the episode ends: nothing after
+        ]
+    )
+    torch.testing.assert_close(advantage, weights * delta)
+    torch.testing.assert_close(target, values + weights * delta)

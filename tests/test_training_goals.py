@@ -67,6 +67,17 @@ def rollout_of(depth: int, **fields) -> Rollout:
         terminated=step_field("terminated", False),
         truncated=step_field("truncated", False),
         valid=step_field("valid", True),
+        **{
+            name: torch.zeros(steps, 1, 0, dtype=dtype)  # no relabelling
+            for name, dtype in [
+                ("all_choice", torch.long),
+                ("all_logp", torch.float32),
+                ("all_value", torch.float32),
+                ("all_next_value", torch.float32),
+                ("all_goal", torch.bool),
+                ("all_chosen", torch.float32),
+            ]
+        },
     )
 
 

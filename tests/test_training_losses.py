@@ -12,13 +12,16 @@ from nudge_dsl.training import losses
 seeds = st.integers(min_value=0, max_value=2**31 - 1)
 
 
-def reference_actor_critic(log_probs, value, choice, old, advantage, target, clip, cv, ce):
+def reference_actor_critic(
+    log_probs, value, choice, old, advantage, target, clip, cv, ce, weights=None
+):
     logp = log_probs.gather(1, choice[:, None]).squeeze(1)
     ratio = torch.exp(logp - old)
+    w = torch.ones_like(value) if weights is None else weights
     return (
-        -losses.clipped(ratio, advantage, clip).mean()
-        + cv * ((value - target) ** 2).mean()
-        - ce * losses.entropy(log_probs).mean()
+        -(w * losses.clipped(ratio, advantage, clip)).mean()
+        + cv * (w * (value - target) ** 2).mean()
+        - ce * (w * losses.entropy(log_probs)).mean()
     )
 
 
@@ -63,14 +66,18 @@ def actor_critic_case(seed: int, rows: int, choices: int, impossible: bool, same
     st.sampled_from([0.1, 0.2]),
     st.sampled_from([0.0, 0.0025, 0.5]),
     st.sampled_from([0.0, 1e-5, 0.1]),
+    st.booleans(),
 )
 def test_actor_critic_loss_matches_the_formula(
-    seed, rows, choices, impossible, same_policy, clip, cv, ce
+    seed, rows, choices, impossible, same_policy, clip, cv, ce, weighted
 ) -> None:
     log_probs, value, choice, old, advantage, target = actor_critic_case(
         seed, rows, choices, impossible, same_policy
     )
-    fixed = (choice, old, advantage, target, clip, cv, ce)
+    weights = torch.rand(rows, dtype=torch.float64) if weighted else None  # zeros too, some
+    if weighted:
+        weights[::3] = 0.0
+    fixed = (choice, old, advantage, target, clip, cv, ce, weights)
     expected, expected_grads = value_and_gradients(
         reference_actor_critic, (log_probs, value), *fixed
     )

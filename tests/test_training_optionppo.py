@@ -67,8 +67,9 @@ def through_a_file(state: dict) -> dict:
     return torch.load(buffer, weights_only=True)
 
 
-def trained(rule: str, tmp: Path, seed: int, updates: int):
-    config = TrainConfig(total_steps=4096, seed=seed, threads=1, evaluations=0)
+def trained(rule: str, tmp: Path, seed: int, updates: int, relabel: float = 0.0):
+    option = dataclasses.replace(TrainConfig().option, relabel=relabel)
+    config = TrainConfig(total_steps=4096, seed=seed, threads=1, evaluations=0, option=option)
     session = sessions.create(ROOT / "rules" / rule, config, tmp)
     trainer = session.trainer
     while trainer.update < updates:
@@ -78,10 +79,10 @@ def trained(rule: str, tmp: Path, seed: int, updates: int):
     return session
 
 
-@pytest.mark.parametrize("rule", RULES)
-def test_state_dict_round_trips_every_field(tmp_path: Path, rule: str) -> None:
-    source = trained(rule, tmp_path / "a", seed=1, updates=3)
-    target = trained(rule, tmp_path / "b", seed=1, updates=1)  # its state differs throughout
+@pytest.mark.parametrize(("rule", "relabel"), [(rule, 0.0) for rule in RULES] + [(RULES[0], 1.0)])
+def test_state_dict_round_trips_every_field(tmp_path: Path, rule: str, relabel: float) -> None:
+    source = trained(rule, tmp_path / "a", seed=1, updates=3, relabel=relabel)
+    target = trained(rule, tmp_path / "b", seed=1, updates=1, relabel=relabel)  # differs throughout
     target.trainer.load_state_dict(through_a_file(source.trainer.state_dict()))
     mine, theirs = vars(source.trainer), vars(target.trainer)
     assert mine.keys() == theirs.keys()
@@ -91,10 +92,11 @@ def test_state_dict_round_trips_every_field(tmp_path: Path, rule: str) -> None:
         session.close()
 
 
-def test_a_state_dict_goes_on_exactly(tmp_path: Path) -> None:
+@pytest.mark.parametrize("relabel", [0.0, 1.0])
+def test_a_state_dict_goes_on_exactly(tmp_path: Path, relabel: float) -> None:
     """Training on from a loaded state gives what training on without a break gives."""
-    source = trained("meetingroom.pl", tmp_path / "a", seed=1, updates=2)
-    target = trained("meetingroom.pl", tmp_path / "b", seed=1, updates=1)
+    source = trained("meetingroom.pl", tmp_path / "a", seed=1, updates=2, relabel=relabel)
+    target = trained("meetingroom.pl", tmp_path / "b", seed=1, updates=1, relabel=relabel)
     state = source.trainer.state_dict()
     for trainer in (target.trainer, source.trainer):  # the source too: they share torch's RNG
         trainer.load_state_dict(through_a_file(state))  # each its own copy, as from a file
@@ -126,13 +128,16 @@ def poisoned(flag: bool):
     return classmethod(make)
 
 
-def test_the_rollout_is_written_in_place(tmp_path: Path, monkeypatch) -> None:
+@pytest.mark.parametrize(
+    ("rule", "relabel"), [("meetingroom_two_levels.pl", 0.0), ("meetingroom.pl", 1.0)]
+)
+def test_the_rollout_is_written_in_place(tmp_path: Path, monkeypatch, rule, relabel) -> None:
     """Every element of every buffer is written: floats lose their NaN, integers their -7,
     and booleans come out the same whether the buffers started True or False."""
     rollouts = []
     for flag in (True, False):
         monkeypatch.setattr(Rollout, "empty", poisoned(flag))
-        session = trained("meetingroom_two_levels.pl", tmp_path / str(flag), seed=0, updates=0)
+        session = trained(rule, tmp_path / str(flag), seed=0, updates=0, relabel=relabel)
         rollouts.append(session.trainer.collect())
         session.close()
     config = session.trainer.config
@@ -145,7 +150,9 @@ def test_the_rollout_is_written_in_place(tmp_path: Path, monkeypatch) -> None:
         elif first.dtype != torch.bool:
             assert (first >= 0).all(), field.name
         assert torch.equal(first, second), field.name
-    assert rollouts[0].option.shape[2] == 2 and not rollouts[0].obs.is_inference()
+    depth, relabelled = (1, 3) if relabel else (2, 0)  # the `all_` fields: only when relabelling
+    assert rollouts[0].option.shape[2] == depth and rollouts[0].all_logp.shape[2] == relabelled
+    assert not rollouts[0].obs.is_inference()
 
 
 def test_run_reports_training_seconds(tmp_path: Path) -> None:

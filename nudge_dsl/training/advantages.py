@@ -97,3 +97,30 @@ def inner_option_targets(
         targets[t] = torch.where(valid[t], rewards[t] + gamma * continuation, 0.0)
         following = targets[t]
     return targets
+
+
+# --- relabelling: every option with a goal learns from the other options' steps --------
+
+
+def importance_weights(target_logp: torch.Tensor, behaviour_logp: torch.Tensor) -> torch.Tensor:
+    """V-trace's truncated ratio ρ̄ = min(1, π(a|s) / μ(a|s)) of the action taken; exactly 1
+    where the target policy is the behaviour, and 0 where it cannot take the action."""
+    return torch.exp(target_logp - behaviour_logp).clamp(max=1.0)
+
+
+def relabelled_targets(
+    rewards: torch.Tensor,  # (T, N, K): each option's own reward on the step
+    values: torch.Tensor,  # (T, N, K): V_k(s_t)
+    next_values: torch.Tensor,  # (T, N, K): V_k(s_{t+1})
+    goal: torch.Tensor,  # (T, N, K) bool: k's goal holds on s_{t+1}, which ends k
+    terminated: torch.Tensor,  # (T, N) bool
+    weights: torch.Tensor,  # (T, N, K): ρ̄ of the action under k against the behaviour
+    gamma: float,
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """One-step V-trace for option k on a step another option took: δ = r_k + γ V_k(s') − V_k(s)
+    with V_k(s') = 0 where k's goal or the episode ends it; the critic's target V_k(s) + ρ̄δ
+    and the actor's advantage ρ̄δ. (advantages, targets)"""
+    ends = goal | terminated.unsqueeze(-1)
+    delta = rewards + gamma * torch.where(ends, 0.0, next_values) - values
+    advantage = weights * delta
+    return advantage, values + advantage

@@ -42,11 +42,14 @@ class Role:
 class OptionRole(Role):
     """The options' hyperparameters, with the intrinsic reward of an option with a goal:
     `goal_bonus` on reaching it, `step_cost` per step, and `extrinsic`, the share of the
-    environment reward it also receives (each overridable per option in the rule file)."""
+    environment reward it also receives (each overridable per option in the rule file).
+    `relabel` weighs what each option with a goal learns from the other options' steps
+    (hindsight, off-policy; 0: only from its own)."""
 
     goal_bonus: float = 1.0
     step_cost: float = 0.0
     extrinsic: float = 0.0
+    relabel: float = 0.0
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -56,6 +59,8 @@ class OptionRole(Role):
             raise ConfigError("goal_bonus and step_cost must be at least 0")
         if not 0 <= self.extrinsic <= 1:
             raise ConfigError("extrinsic is a share of the environment reward: in [0, 1]")
+        if not (_finite(self.relabel) and self.relabel >= 0):
+            raise ConfigError("relabel is the weight of the relabelled loss: finite and ≥ 0")
 
 
 @dataclass(frozen=True)

@@ -33,6 +33,13 @@ def bernoulli_entropy(p: torch.Tensor) -> torch.Tensor:
     return -(p * torch.log(p) + (1 - p) * torch.log1p(-p))
 
 
+def scaled(x: torch.Tensor) -> torch.Tensor:
+    """Divided by its standard deviation, not centred: a zero stays zero."""
+    if x.numel() < 2:
+        return x
+    return x / (x.std(correction=0) + 1e-8)
+
+
 def normalized(x: torch.Tensor) -> torch.Tensor:
     if x.numel() < 2:
         return x
@@ -45,7 +52,7 @@ def normalized(x: torch.Tensor) -> torch.Tensor:
 
 class _ActorCritic(torch.autograd.Function):
     @staticmethod
-    def forward(ctx, log_probs, value, choice, old_logp, advantage, target, coefficients):
+    def forward(ctx, log_probs, value, choice, old_logp, advantage, target, weights, coefficients):
         clip, value_weight, entropy_weight = coefficients
         rows, picked = len(log_probs), choice.unsqueeze(1)
         ratio = torch.exp(log_probs.gather(1, picked).squeeze(1) - old_logp)
@@ -57,18 +64,28 @@ class _ActorCritic(torch.autograd.Function):
         # d/dlogπ of Σ p log p is p (1 + log p); of PPO, A·ratio where unclipped is smaller
         slope = torch.addcmul(p, p, finite).mul_(entropy_weight / rows)
         policy = (unclipped * (unclipped <= surrogate)).mul_(-1 / rows)
+        value_slope = error.mul(2 * value_weight / rows)
+        if weights is None:
+            negative_entropy = torch.vdot(p.reshape(-1), finite.reshape(-1))
+            squared_error = torch.vdot(error, error)
+            surrogate_sum = surrogate.sum()
+        else:  # each row's whole loss scaled by its weight
+            slope.mul_(weights.unsqueeze(1))
+            policy.mul_(weights)
+            value_slope.mul_(weights)
+            negative_entropy = torch.vdot((p * finite).sum(dim=1), weights)
+            squared_error = torch.vdot(error * error, weights)
+            surrogate_sum = torch.vdot(surrogate, weights)
         slope.scatter_add_(1, picked, policy.unsqueeze(1))
-        ctx.save_for_backward(slope, error.mul(2 * value_weight / rows))
-        negative_entropy = torch.vdot(p.reshape(-1), finite.reshape(-1))
-        squared_error = torch.vdot(error, error)
+        ctx.save_for_backward(slope, value_slope)
         return (
-            squared_error * value_weight - surrogate.sum() + negative_entropy * entropy_weight
+            squared_error * value_weight - surrogate_sum + negative_entropy * entropy_weight
         ) / rows
 
     @staticmethod
     def backward(ctx, grad):
         log_probs_slope, value_slope = ctx.saved_tensors
-        return grad * log_probs_slope, grad * value_slope, None, None, None, None, None
+        return grad * log_probs_slope, grad * value_slope, None, None, None, None, None, None
 
 
 def actor_critic_loss(
@@ -81,10 +98,13 @@ def actor_critic_loss(
     clip: float,
     value_weight: float,
     entropy_weight: float,
+    weights: torch.Tensor | None = None,  # (B,): each row's share, 1 for all by default
 ) -> torch.Tensor:
-    """mean(−PPO(π/π_old, A) + c_v·(V − target)² − c_e·H(π))."""
+    """mean(w·(−PPO(π/π_old, A) + c_v·(V − target)² − c_e·H(π))), w = 1 by default."""
     coefficients = (clip, value_weight, entropy_weight)
-    return _ActorCritic.apply(log_probs, value, choice, old_logp, advantage, target, coefficients)
+    return _ActorCritic.apply(
+        log_probs, value, choice, old_logp, advantage, target, weights, coefficients
+    )
 
 
 class _Terminator(torch.autograd.Function):

@@ -69,15 +69,29 @@ class Rollout:
     terminated: torch.Tensor
     truncated: torch.Tensor
     valid: torch.Tensor  # (T, N) false for the NEXT_STEP autoreset transition
+    # every option at the lowest level on each step, for relabelling (K = 0 when it is off)
+    all_choice: torch.Tensor  # (T, N, K) k's choice that is the action a_t, −1 if it has none
+    all_logp: torch.Tensor  # (T, N, K) log π_k of that choice on s_t (−inf for none)
+    all_value: torch.Tensor  # (T, N, K) V_k(s_t)
+    all_next_value: torch.Tensor  # (T, N, K) V_k(s_{t+1})
+    all_goal: torch.Tensor  # (T, N, K) bool: k's goal holds on s_{t+1}
+    all_chosen: torch.Tensor  # (T, N, K) π_meta(k | s_t) for an option the meta policy picks
 
     @classmethod
     def empty(
-        cls, steps: int, envs: int, obs: torch.Tensor, meta_input: tuple, depth: int
+        cls,
+        steps: int,
+        envs: int,
+        obs: torch.Tensor,
+        meta_input: tuple,
+        depth: int,
+        relabelled: int = 0,
     ) -> Rollout:
         """Buffers for `steps` steps, each written once at its index; `obs` is one step's
-        observations and `meta_input` the (shape, dtype) of one row of the meta policy's input."""
+        observations, `meta_input` the (shape, dtype) of one row of the meta policy's input
+        and `relabelled` the options of the `all_` fields."""
         shape, input_dtype = meta_input
-        t, n, d = steps, envs, depth
+        t, n, d, k = steps, envs, depth, relabelled
         long, flag = torch.long, torch.bool
         return cls(
             obs=obs.new_empty((t, *obs.shape)),
@@ -101,6 +115,12 @@ class Rollout:
             terminated=torch.empty(t, n, dtype=flag),
             truncated=torch.empty(t, n, dtype=flag),
             valid=torch.empty(t, n, dtype=flag),
+            all_choice=torch.empty(t, n, k, dtype=long),
+            all_logp=torch.empty(t, n, k),
+            all_value=torch.empty(t, n, k),
+            all_next_value=torch.empty(t, n, k),
+            all_goal=torch.empty(t, n, k, dtype=flag),
+            all_chosen=torch.empty(t, n, k),
         )
 
 
@@ -179,6 +199,7 @@ class OptionPPO:
                 [o.reward_setting("extrinsic", role.extrinsic) for o in agent.spec.options],
             ]
         ).reshape(3, len(agent.spec.options))
+        self.relabelled = self._relabelled_options()
         self.stats = self._fresh_statistics()
 
     # --- set-up -------------------------------------------------------------------------
@@ -200,12 +221,21 @@ class OptionPPO:
                     "params": list(agent.nets.parameters()),
                     "half_life": config.option.half_life,
                     "lr": config.option.learning_rate,
-                    "losses": {"option", "terminator"},
+                    "losses": {"option", "terminator", "relabelled"},
                 }
             )
         for group in groups:
             group["params"] = [p for p in group["params"] if p.requires_grad]
         return [g for g in groups if g["params"]]
+
+    def _relabelled_options(self) -> torch.Tensor:
+        """(K,) bool: the options that learn from the others' steps under `option.relabel`,
+        those over actions with a goal (their own reward is defined on any step)."""
+        spec = self.agent.spec
+        if not self.options or self.config.option.relabel == 0:
+            return torch.zeros(self.options, dtype=torch.bool)
+        lowest = torch.tensor([o.level == spec.depth - 1 and bool(o.actions) for o in spec.options])
+        return lowest & self.agent.option_has_goal
 
     def _fresh_statistics(self) -> Statistics:
         k = max(self.options, 1)
@@ -230,7 +260,8 @@ class OptionPPO:
         config, agent, levels = self.config, self.agent, self.levels
         steps, n = config.rollout_length, config.num_envs
         layout = agent.meta.input_layout(self.obs)
-        rollout = Rollout.empty(steps, n, self.obs, layout, levels.depth)
+        relabelled = self.options if self.relabelled.any() else 0
+        rollout = Rollout.empty(steps, n, self.obs, layout, levels.depth, relabelled)
         rewards = torch.empty(steps, n, dtype=torch.float64)  # as the environments gave them
         returns = torch.empty(steps, n, dtype=torch.float64)  # discounted, so far
         meta_log_probs = torch.empty(steps, n, len(agent.spec.choices))
@@ -241,8 +272,11 @@ class OptionPPO:
                 acted = self._act(obs, outputs)
                 moved = self._step(acted.taken.action, valid)
                 following = levels.outputs(moved.next_obs)  # for the ends now, the picks next
-                ending = levels.stop(following.betas, moved.done, levels.goals(moved.next_obs))
+                reached = levels.goals(moved.next_obs)
+                ending = levels.stop(following.betas, moved.done, reached)
                 self._record(rollout, step, obs, valid, acted, moved, outputs, following, ending)
+                if relabelled:
+                    self._record_all(rollout, step, acted, outputs, following, reached)
                 self.discounted = self.discounted * config.gamma * ~moved.done + moved.reward
                 meta_log_probs[step], rewards[step] = acted.log_probs, moved.reward
                 returns[step] = self.discounted
@@ -306,6 +340,30 @@ class OptionPPO:
         rollout.truncated[step] = moved.truncated
         rollout.valid[step] = valid
         self._count(valid, running, ending, moved, rollout.next_beta[step])
+
+    def _record_all(
+        self, rollout: Rollout, step: int, acted: Acted, outputs: Outputs, following: Outputs,
+        reached: torch.Tensor,
+    ) -> None:  # fmt: skip
+        """Every option's log-probability of the action taken, values, goal and chance of
+        being chosen, for relabelling."""
+        agent, taken = self.agent, acted.taken
+        matches = (agent.option_actions == taken.action[:, None, None]) & agent.choice_mask
+        choice = torch.where(matches.any(dim=2), matches.int().argmax(dim=2), -1)  # the first
+        log_probs = torch.log_softmax(outputs.logits, dim=2)  # (N, K, W)
+        logp = log_probs.gather(2, choice.clamp(min=0).unsqueeze(2)).squeeze(2)
+        logp = logp.masked_fill(choice < 0, -math.inf)
+        behaviour = taken.option[:, -1:]  # its own pick and log-probability, as it drew them
+        choice.scatter_(1, behaviour, taken.local[:, -1:])
+        logp.scatter_(1, behaviour, taken.log_prob[:, -1:])
+        rollout.all_choice[step] = choice
+        rollout.all_logp[step] = logp
+        rollout.all_value[step] = outputs.values
+        rollout.all_next_value[step] = following.values
+        rollout.all_goal[step] = reached & agent.option_has_goal
+        chosen = torch.ones_like(outputs.values)  # an option below the top: always weighed 1
+        chosen[:, agent.root_options] = acted.log_probs.exp()
+        rollout.all_chosen[step] = chosen
 
     def _count(self, valid, running, ending, moved: Transition, beta) -> None:
         """Keep the books of episodes and of every level's option executions."""
@@ -459,7 +517,42 @@ class OptionPPO:
             )
             above, stream = arrival, reward
             forced_above = forced_above | reached | timed_out
-        return [_concatenated(acting), _concatenated(ending)]
+        batches = [_concatenated(acting), _concatenated(ending)]
+        if self.relabelled.any():
+            batches.append(self._relabelled_batch(rollout, features))
+        return batches
+
+    def _relabelled_batch(self, rollout: Rollout, features: torch.Tensor) -> dict:
+        """Every step of every option over actions, as experience for each other option
+        with a goal: its own reward on that step, and a one-step V-trace target whose
+        truncated importance weight min(1, π_k/μ) corrects for the behaviour μ. Each row
+        weighs as much as the meta policy would choose k there (π_meta(k | s)), so an
+        option learns most where the rules hand it control."""
+        options = torch.arange(self.options)
+        behaviour = rollout.option[..., -1]  # (T, N): the option that took the action
+        reward = self._intrinsic(options, rollout.all_goal, rollout.reward.unsqueeze(-1))
+        behaviour_logp = rollout.option_logp[..., -1:]
+        weights = advantages.importance_weights(rollout.all_logp, behaviour_logp)
+        advantage, target = advantages.relabelled_targets(
+            reward, rollout.all_value, rollout.all_next_value, rollout.all_goal,
+            rollout.terminated, weights, self.config.gamma,
+        )  # fmt: skip
+        rows = (
+            rollout.valid.unsqueeze(-1)
+            & (options != behaviour.unsqueeze(-1))
+            & self.relabelled
+            & (rollout.all_choice >= 0)
+        )
+        t, n, k = rows.nonzero(as_tuple=True)
+        return {
+            "features": features[t, n],
+            "option": k,
+            "action": rollout.all_choice[t, n, k],
+            "logp": rollout.all_logp[t, n, k],
+            "advantage": advantage[t, n, k],
+            "target": target[t, n, k],
+            "weight": rollout.all_chosen[t, n, k],
+        }
 
     def _intrinsic(
         self, option: torch.Tensor, reached: torch.Tensor, reward: torch.Tensor
@@ -469,7 +562,7 @@ class OptionPPO:
         bonus, cost, share = self.goal_rewards[:, option]
         return torch.where(reached, bonus, 0.0) - cost + share * reward
 
-    def _losses(self, meta, acting=None, ending=None) -> dict[str, torch.Tensor]:
+    def _losses(self, meta, acting=None, ending=None, relabelled=None) -> dict[str, torch.Tensor]:
         config, agent = self.config, self.agent
         role = config.meta_logic if agent.spec.meta == "logic" else config.meta_neural
         terms = {}
@@ -489,32 +582,40 @@ class OptionPPO:
                 role.entropy,
             )
         if acting is not None and len(acting["features"]):
-            opt = config.option
-            logits, values = agent.own_option_policies(acting["features"], acting["option"])
-            advantage = acting["advantage"]
-            if config.normalize_advantages:
-                advantage = losses.normalized(advantage)
-            terms["option"] = losses.actor_critic_loss(
-                torch.log_softmax(logits, dim=1),
-                values,
-                acting["action"],
-                acting["logp"],
-                advantage,
-                acting["target"],
-                opt.clip,
-                opt.value,
-                opt.entropy,
-            )
+            terms["option"] = self._option_loss(acting)
             if len(ending["features"]):
                 terms["terminator"] = losses.terminator_loss(
                     agent.own_option_terminations(ending["features"], ending["option"]),
                     ending["beta"],
                     ending["advantage"],
                     config.termination_regularizer,
-                    opt.clip,
+                    config.option.clip,
                     config.termination_entropy,
                 )
+        if relabelled is not None and len(relabelled["features"]):
+            terms["relabelled"] = config.option.relabel * self._option_loss(relabelled)
         return terms
+
+    def _option_loss(self, batch: dict) -> torch.Tensor:
+        """The PPO loss of each row's own option's actor and critic; rows with a weight
+        (relabelled ones) are scaled, not centred, so a zero importance weight stays zero."""
+        config, opt = self.config, self.config.option
+        logits, values = self.agent.own_option_policies(batch["features"], batch["option"])
+        advantage, weights = batch["advantage"], batch.get("weight")
+        if config.normalize_advantages:
+            advantage = (losses.normalized if weights is None else losses.scaled)(advantage)
+        return losses.actor_critic_loss(
+            torch.log_softmax(logits, dim=1),
+            values,
+            batch["action"],
+            batch["logp"],
+            advantage,
+            batch["target"],
+            opt.clip,
+            opt.value,
+            opt.entropy,
+            weights,
+        )
 
     def _decay_learning_rates(self) -> None:
         progress = self.update / self.config.updates
