@@ -129,7 +129,8 @@ def poisoned(flag: bool):
 
 
 @pytest.mark.parametrize(
-    ("rule", "relabel"), [("meetingroom_two_levels.pl", 0.0), ("meetingroom.pl", 1.0)]
+    ("rule", "relabel"),
+    [("meetingroom_two_levels.pl", 0.0), ("meetingroom.pl", 1.0), ("keydoor.pl", 1.0)],
 )
 def test_the_rollout_is_written_in_place(tmp_path: Path, monkeypatch, rule, relabel) -> None:
     """Every element of every buffer is written: floats lose their NaN, integers their -7,
@@ -145,12 +146,14 @@ def test_the_rollout_is_written_in_place(tmp_path: Path, monkeypatch, rule, rela
         first, second = (getattr(r, field.name) for r in rollouts)
         steps = config.rollout_length + (field.name == "meta_value")
         assert first.shape[:2] == (steps, config.num_envs), field.name
+        none = field.name in ("all_choice", "all_logp")  # −1 and −inf: k cannot take a_t
         if first.is_floating_point():
-            assert torch.isfinite(first).all(), field.name
+            assert (~first.isnan() if none else torch.isfinite(first)).all(), field.name
         elif first.dtype != torch.bool:
-            assert (first >= 0).all(), field.name
+            assert (first >= (-1 if none else 0)).all(), field.name
         assert torch.equal(first, second), field.name
-    depth, relabelled = (1, 3) if relabel else (2, 0)  # the `all_` fields: only when relabelling
+    depth = 2 if rule == "meetingroom_two_levels.pl" else 1
+    relabelled = len(session.trainer.agent.spec.options) if relabel else 0
     assert rollouts[0].option.shape[2] == depth and rollouts[0].all_logp.shape[2] == relabelled
     assert not rollouts[0].obs.is_inference()
 

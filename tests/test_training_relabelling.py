@@ -7,8 +7,10 @@ import dataclasses
 import math
 from pathlib import Path
 
+import pytest
 import torch
 
+from nudge_dsl.errors import UserError
 from nudge_dsl.training import session as sessions
 from nudge_dsl.training.advantages import importance_weights
 from nudge_dsl.training.config import TrainConfig
@@ -26,50 +28,61 @@ def trainer(tmp: Path, relabel: float = 1.0):
 
 
 def hand_built(obs_size: int) -> Rollout:
-    """Two steps of one env: `to_target` (0) acts, then `switch_floor` (2), where the
-    episode ends; `to_elevator` (1) reaches its goal on the first step."""
+    """Three steps of one env: `to_target` (0) acts, then `switch_floor` (2) until the
+    time limit truncates the episode, then the autoreset step. `to_elevator` (1) reaches
+    its goal on the first step, so on the second it is already in the elevator."""
     layout = ((obs_size,), torch.float32)
-    rollout = Rollout.empty(2, 1, torch.zeros(1, obs_size), layout, depth=1, relabelled=3)
-    rollout.valid[:] = True
-    rollout.terminated[:] = torch.tensor([[False], [True]])
-    rollout.truncated[:] = False
-    rollout.reward[:] = torch.tensor([[0.1], [-0.2]])
-    rollout.option[:] = torch.tensor([[[0]], [[2]]])
-    rollout.option_logp[:] = torch.log(torch.tensor([[[0.5]], [[0.4]]]))
-    rollout.all_choice[:] = torch.tensor([[[1, 1, 1]], [[-1, 3, 3]]])  # 0 cannot take it at t=1
-    rollout.all_logp[:] = torch.log(torch.tensor([[[0.5, 0.25, 0.8]], [[0.0, 0.1, 0.4]]]))
-    rollout.all_value[:] = torch.tensor([[[0.2, 0.3, 0.4]], [[0.5, 0.6, 0.7]]])
-    rollout.all_next_value[:] = torch.tensor([[[0.5, 0.6, 0.7]], [[9.0, 9.0, 9.0]]])
-    rollout.all_goal[:] = torch.tensor([[[False, True, False]], [[False, False, True]]])
-    rollout.all_chosen[:] = torch.tensor([[[0.6, 0.3, 0.1]], [[0.2, 0.7, 0.1]]])
+    rollout = Rollout.empty(3, 1, torch.zeros(1, obs_size), layout, depth=1, relabelled=3)
+    rollout.obs[:] = 5.0  # every delta 5: no goal holds
+    rollout.obs[1, 0, 4:6] = 0.0  # the elevator's delta: `in_elevator` holds on s_1
+    rollout.valid[:] = torch.tensor([[True], [True], [False]])
+    rollout.terminated[:] = False
+    rollout.truncated[:] = torch.tensor([[False], [True], [False]])
+    rollout.reward[:] = torch.tensor([[0.1], [-0.2], [7.0]])
+    rollout.option[:] = torch.tensor([[[0]], [[2]], [[0]]])
+    rollout.option_logp[:] = torch.log(torch.tensor([[[0.5]], [[0.4]], [[0.5]]]))
+    rollout.all_choice[:] = torch.tensor([[[1, 1, 1]], [[3, 3, 3]], [[0, 0, 0]]])
+    probabilities = torch.tensor([[[0.5, 0.25, 0.8]], [[0.2, 0.1, 0.4]], [[0.5, 0.5, 0.5]]])
+    rollout.all_logp[:] = torch.log(probabilities)
+    rollout.all_value[:] = torch.tensor([[[0.2, 0.3, 0.4]], [[0.5, 0.6, 0.7]], [[1.0] * 3]])
+    rollout.all_next_value[:] = torch.tensor([[[0.5, 0.6, 0.7]], [[0.8, 0.9, 1.0]], [[1.0] * 3]])
+    rollout.all_goal[:] = torch.tensor([[[False, True, False]], [[False] * 3], [[True] * 3]])
+    rollout.all_chosen[:] = torch.tensor([[[0.6, 0.3, 0.1]], [[0.2, 0.7, 0.1]], [[0.5] * 3]])
     return rollout
 
 
 def test_relabelled_rewards_and_targets_equal_their_hand_computed_values(tmp_path: Path):
     session = trainer(tmp_path)
     size = session.trainer.agent.spec.observation_size
-    features = torch.arange(2.0).view(2, 1, 1).expand(2, 1, size)  # row t holds t
+    features = torch.arange(3.0).view(3, 1, 1).expand(3, 1, size)  # row t holds t
     batch = session.trainer._relabelled_batch(hand_built(size), features)
     gamma = session.trainer.config.gamma
     # each other option's own reward: bonus 1 on its goal, plus the env reward (extrinsic 1)
-    to_elevator_0 = 1.0 + 0.1  # reaches its goal: nothing after it
-    switch_floor_0 = 0.1 + gamma * 0.7
-    to_elevator_1 = -0.2  # the episode ends: nothing after it either
-    expected = [  # (step, option, choice, weight min(1, π/μ), δ)
-        (0, 1, 1, 0.25 / 0.5, to_elevator_0 - 0.3),
-        (0, 2, 1, 1.0, switch_floor_0 - 0.4),
-        (1, 1, 3, 0.1 / 0.4, to_elevator_1 - 0.6),
-    ]  # not the behaviour's own rows, nor `to_target` at t=1, which cannot take that action
+    expected = [  # (step, option, choice, weight min(1, π/μ), δ, V(s), π_meta(k | s))
+        (0, 1, 1, 0.25 / 0.5, 1.0 + 0.1 - 0.3, 0.3, 0.3),  # its goal: nothing after it
+        (0, 2, 1, 1.0, 0.1 + gamma * 0.7 - 0.4, 0.4, 0.1),
+        (1, 0, 3, 0.2 / 0.4, -0.2 + gamma * 0.8 - 0.5, 0.5, 0.2),  # truncated: bootstrapped
+    ]  # not the behaviour's own rows, nor `to_elevator` at t=1 (its goal already holds),
+    # nor the autoreset step
     assert batch["option"].tolist() == [row[1] for row in expected]
     assert batch["action"].tolist() == [row[2] for row in expected]
     assert batch["features"][:, 0].tolist() == [row[0] for row in expected]
-    weights = torch.tensor([row[3] for row in expected])
-    delta = torch.tensor([row[4] for row in expected])
-    values = torch.tensor([0.3, 0.4, 0.6])
+    weights, delta, values, chosen = (torch.tensor([r[i] for r in expected]) for i in (3, 4, 5, 6))
     torch.testing.assert_close(batch["advantage"], weights * delta)
     torch.testing.assert_close(batch["target"], values + weights * delta)
-    torch.testing.assert_close(batch["logp"], torch.log(torch.tensor([0.25, 0.8, 0.1])))
-    torch.testing.assert_close(batch["weight"], torch.tensor([0.3, 0.1, 0.7]))  # π_meta(k | s)
+    torch.testing.assert_close(batch["logp"], torch.log(torch.tensor([0.25, 0.8, 0.2])))
+    torch.testing.assert_close(batch["weight"], chosen)
+    session.close()
+
+
+def test_rows_of_negligible_weight_are_left_out(tmp_path: Path):
+    session = trainer(tmp_path)
+    size = session.trainer.agent.spec.observation_size
+    rollout = hand_built(size)
+    rollout.all_logp[0, 0, 2] = -40.0  # π_k ≈ 0: ρ̄ ≈ 0, and its PPO ratio could overflow
+    rollout.all_chosen[1, 0, 0] = 0.0  # the rules never hand `to_target` control there
+    batch = session.trainer._relabelled_batch(rollout, torch.zeros(3, 1, size))
+    assert batch["option"].tolist() == [1]
     session.close()
 
 
@@ -104,3 +117,13 @@ def test_relabelling_adds_its_own_loss_and_is_off_by_default(tmp_path: Path):
     assert rollout.all_logp.shape[2] == 0 and "relabelled" not in off.trainer.learn(rollout)
     for session in (on, off):
         session.close()
+
+
+@pytest.mark.parametrize(
+    ("rule", "levels"), [("meetingroom_two_levels.pl", 2), ("meetingroom_flat.pl", 0)]
+)
+def test_relabelling_is_refused_where_it_is_not_defined(tmp_path: Path, rule, levels):
+    option = dataclasses.replace(TrainConfig().option, relabel=1.0)
+    config = TrainConfig(total_steps=1024, threads=1, evaluations=0, option=option)
+    with pytest.raises(UserError, match=rf"`option.relabel` needs one level .* has {levels}:"):
+        sessions.create(ROOT / "rules" / rule, config, tmp_path)

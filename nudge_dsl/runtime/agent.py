@@ -96,13 +96,6 @@ def describe(program: TypedProgram, meta: str, observation_size: int) -> AgentSp
             f"{program.source.name}: the trainer runs either options or action heads at the "
             "top level, not both"
         )
-    chosen = {d.signature.name for d in (*options, *actions)}
-    if meta == "logic" and not any(rule.head.predicate in chosen for rule in program.rules):
-        raise AgentError(
-            f"{program.source.name}: the logic meta policy has no rule to read (no rule has "
-            f"one of the heads {', '.join(sorted(chosen))}); write rules for them, or train "
-            "the neural baseline with `--meta neural`"
-        )
     if not options:
         heads = tuple(a.signature.name for a in actions)
         targets = tuple(env.actions.index(a.action.value) for a in actions)
@@ -218,6 +211,12 @@ class Agent(nn.Module):
         self.obs_norm = RunningNorm(size)
         choices = len(spec.choices)
         if spec.meta == "logic":
+            if not any(rule.head.predicate in spec.heads for rule in program.rules):
+                raise AgentError(
+                    f"{program.source.name}: the logic meta policy has no rule to read (no "
+                    f"rule has one of the heads {', '.join(sorted(spec.heads))}); write rules "
+                    "for them, or train the neural baseline with `--meta neural`"
+                )
             compiled = TensorProgram(program, compile_options)
             self.meta = LogicPolicy(compiled, list(spec.heads), list(spec.head_targets), choices)
         else:

@@ -88,7 +88,8 @@ class OptionMLPs(nn.Module):
         counts = torch.bincount(group, minlength=groups)
         order = torch.argsort(group, stable=True)
         rank = torch.empty_like(group)
-        rank[order] = torch.arange(len(group)) - (counts.cumsum(0) - counts)[group[order]]
+        arange = torch.arange(len(group), device=group.device)
+        rank[order] = arange - (counts.cumsum(0) - counts)[group[order]]
         packed = x.new_zeros(groups, int(counts.max()) if len(group) else 0, x.shape[1])
         packed[group, rank] = x
         out = packed.repeat(parts, 1, 1)  # (parts·G, M, inputs): every part sees its rows

@@ -63,7 +63,7 @@ class _ActorCritic(torch.autograd.Function):
         error = value - target
         # d/dlogπ of Σ p log p is p (1 + log p); of PPO, A·ratio where unclipped is smaller
         slope = torch.addcmul(p, p, finite).mul_(entropy_weight / rows)
-        policy = (unclipped * (unclipped <= surrogate)).mul_(-1 / rows)
+        policy = torch.where(unclipped <= surrogate, unclipped, 0.0).mul_(-1 / rows)  # no inf·0
         value_slope = error.mul(2 * value_weight / rows)
         if weights is None:
             negative_entropy = torch.vdot(p.reshape(-1), finite.reshape(-1))

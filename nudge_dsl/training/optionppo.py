@@ -29,6 +29,8 @@ from .config import TrainConfig
 from .flat import PackedParameters
 from .success import successes
 
+NEGLIGIBLE = 1e-6  # a relabelled row's weight below which it is left out
+
 
 class TrainingError(UserError, RuntimeError):
     """Training cannot go on (a NaN loss, say); the message says where and what was kept."""
@@ -200,6 +202,14 @@ class OptionPPO:
             ]
         ).reshape(3, len(agent.spec.options))
         self.relabelled = self._relabelled_options()
+        # every loss this agent can have, so that metrics.csv has a column for each from the start
+        has_goal = agent.option_has_goal if self.options else torch.ones(0, dtype=torch.bool)
+        self.loss_names = (
+            ["meta"]
+            + (["option"] if self.options else [])
+            + (["terminator"] if not has_goal.all() else [])
+            + (["relabelled"] if self.relabelled.any() else [])
+        )
         self.stats = self._fresh_statistics()
 
     # --- set-up -------------------------------------------------------------------------
@@ -230,12 +240,21 @@ class OptionPPO:
 
     def _relabelled_options(self) -> torch.Tensor:
         """(K,) bool: the options that learn from the others' steps under `option.relabel`,
-        those over actions with a goal (their own reward is defined on any step)."""
+        those with a goal (their own reward is defined on any step), in one level of options."""
         spec = self.agent.spec
-        if not self.options or self.config.option.relabel == 0:
+        if self.config.option.relabel == 0:
             return torch.zeros(self.options, dtype=torch.bool)
-        lowest = torch.tensor([o.level == spec.depth - 1 and bool(o.actions) for o in spec.options])
-        return lowest & self.agent.option_has_goal
+        if spec.depth != 1:  # deeper, a child's weight would need its parents' choices too
+            raise TrainingError(
+                "`option.relabel` needs one level of options, chosen by the meta policy, over "
+                f"actions; this agent has {spec.depth}: remove the setting"
+            )
+        if not self.agent.option_has_goal.any():
+            raise TrainingError(
+                "`option.relabel` is set but no option has a goal to relabel steps with; "
+                "give options `until ...` goals, or remove the setting"
+            )
+        return self.agent.option_has_goal.clone()
 
     def _fresh_statistics(self) -> Statistics:
         k = max(self.options, 1)
@@ -361,7 +380,7 @@ class OptionPPO:
         rollout.all_value[step] = outputs.values
         rollout.all_next_value[step] = following.values
         rollout.all_goal[step] = reached & agent.option_has_goal
-        chosen = torch.ones_like(outputs.values)  # an option below the top: always weighed 1
+        chosen = torch.zeros_like(outputs.values)
         chosen[:, agent.root_options] = acted.log_probs.exp()
         rollout.all_chosen[step] = chosen
 
@@ -447,7 +466,7 @@ class OptionPPO:
                     share = float(value.detach()) / (config.epochs * chunks)
                     totals[name] = totals.get(name, 0.0) + share
         self.update += 1
-        return totals
+        return {name: math.nan for name in self.loss_names} | totals  # NaN: no rows this time
 
     def _option_batches(self, rollout: Rollout, features: torch.Tensor) -> list[dict]:
         """Every level's picks (for the actors and critics) and stopping points (for the
@@ -527,8 +546,13 @@ class OptionPPO:
         with a goal: its own reward on that step, and a one-step V-trace target whose
         truncated importance weight min(1, π_k/μ) corrects for the behaviour μ. Each row
         weighs as much as the meta policy would choose k there (π_meta(k | s)), so an
-        option learns most where the rules hand it control."""
+        option learns most where the rules hand it control. Left out: the behaviour's own
+        steps (on-policy already), states where k's goal already holds (k would not run
+        there), and rows of weight ~0 (they teach nothing, and a tiny π_k would overflow
+        the PPO ratio)."""
         options = torch.arange(self.options)
+        steps, envs = rollout.valid.shape
+        done_already = self.agent.goals_reached(rollout.obs.flatten(0, 1)).view(steps, envs, -1)
         behaviour = rollout.option[..., -1]  # (T, N): the option that took the action
         reward = self._intrinsic(options, rollout.all_goal, rollout.reward.unsqueeze(-1))
         behaviour_logp = rollout.option_logp[..., -1:]
@@ -541,7 +565,9 @@ class OptionPPO:
             rollout.valid.unsqueeze(-1)
             & (options != behaviour.unsqueeze(-1))
             & self.relabelled
-            & (rollout.all_choice >= 0)
+            & ~done_already
+            & (weights > NEGLIGIBLE)  # so k can take the action (all_choice ≥ 0)
+            & (rollout.all_chosen > NEGLIGIBLE)
         )
         t, n, k = rows.nonzero(as_tuple=True)
         return {

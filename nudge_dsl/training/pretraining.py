@@ -88,7 +88,7 @@ def pretrain(
     size = int(gym.spaces.flatdim(probe.observation_space))
     probe.close()
     try:
-        full = describe(program, "logic", size)
+        full = describe(program, "neural", size)  # only its options matter: rules may come later
     except AgentError as error:
         raise SessionError(str(error)) from None
     names = [o.name for o in full.options]
