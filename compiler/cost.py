@@ -166,7 +166,7 @@ def check_budget(report: CostReport, max_memory: int, batch_size: int) -> None:
         span = cost.rule.span
         share = cost.index_bytes + batch_size * cost.activation_floats * FLOAT_BYTES
         lines.append(
-            f"  {report.source}:{span.line}:{span.column}: {cost.rule.text}  "
+            f"  {report.source}:{span.line}:{span.column}: {' '.join(cost.rule.text.split())}  "
             f"({cost.rows:,} row{'s' if cost.rows != 1 else ''}, {format_bytes(share)})"
         )
     lines.append(
@@ -194,7 +194,8 @@ def format_bytes(count: float) -> str:
 
 def render(report: CostReport, batch_size: int) -> str:
     """The cost report as fixed-width text."""
-    width = min(max((len(c.rule.text) for c in report.rules), default=10), 56)
+    texts = [" ".join(c.rule.text.split()) for c in report.rules]  # one line per table row
+    width = min(max((len(text) for text in texts), default=10), 56)
     columns = ("line", 5), ("instances", 9), ("rows", 9), ("index", 10), ("floats/sample", 13)
     header = f"{'rule':<{width}}" + "".join(f"  {name:>{size}}" for name, size in columns)
     lines = [
@@ -205,10 +206,8 @@ def render(report: CostReport, batch_size: int) -> str:
         header,
         "-" * len(header),
     ]
-    for cost in report.rules:
-        text = (
-            cost.rule.text if len(cost.rule.text) <= width else cost.rule.text[: width - 3] + "..."
-        )
+    for cost, text in zip(report.rules, texts, strict=True):
+        text = text if len(text) <= width else text[: width - 3] + "..."
         lines.append(
             f"{text:<{width}}  {cost.rule.span.line:>5}  {cost.instances:>9,}  {cost.rows:>9,}  "
             f"{format_bytes(cost.index_bytes):>10}  {cost.activation_floats:>13,}"

@@ -2,6 +2,8 @@
 % To reach a room in another building the agent rides down to the ground floor, walks to
 % the entrance, crosses to the next building, and then goes on as in one building.
 % Every option ends on its sub-goal and learns from scratch inside `nudge train`.
+% Train it on the fast schedule, which the campus needs (docs/results.md):
+%     nudge train rules/meetingroom_campus.pl --preset fast --steps 2000000
 
 :- env meetingroom with n_buildings = 2, n_floors = 4, max_steps = 150.
 
@@ -48,9 +50,15 @@
 to_target(X) :- on_target_floor(X).
 to_elevator(X) :- in_target_building(X), below_target(X).
 to_elevator(X) :- in_target_building(X), above_target(X).
-switch_floor(X) :- in_elevator(X), in_target_building(X), not_on_target_floor(X).
+switch_floor(X) :-
+    in_elevator(X),
+    in_target_building(X),
+    not_on_target_floor(X).
 % in another building: down to the ground floor, out through the entrance, across
 to_elevator(X) :- not_in_target_building(X), not_on_ground_floor(X).
-to_ground_floor(X) :- in_elevator(X), not_in_target_building(X), not_on_ground_floor(X).
+to_ground_floor(X) :-
+    in_elevator(X),
+    not_in_target_building(X),
+    not_on_ground_floor(X).
 to_entrance(X) :- not_in_target_building(X), on_ground_floor(X).
 switch_building(X) :- in_entrance(X), not_in_target_building(X).

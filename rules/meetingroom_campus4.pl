@@ -1,7 +1,11 @@
-% ω-NUDGE on a MeetingRoom campus: 4 buildings of 4 floors (the default campus), the thesis's open case.
+% ω-NUDGE on the default MeetingRoom campus, 4 buildings of 4 floors: the thesis's open
+% case at its largest.
 % To reach a room in another building the agent rides down to the ground floor, walks to
-% the entrance, crosses to the next building, and then goes on as in one building.
+% the entrance, crosses building by building round the ring (either way: `switch_building`
+% sees which way is shorter in the target's delta) and goes on as in one building.
 % Every option ends on its sub-goal and learns from scratch inside `nudge train`.
+% Train it on the fast schedule, which the campus needs (docs/results.md):
+%     nudge train rules/meetingroom_campus4.pl --preset fast --steps 5000000
 
 :- env meetingroom with n_buildings = 4, n_floors = 4, max_steps = 150.
 
@@ -48,9 +52,15 @@
 to_target(X) :- on_target_floor(X).
 to_elevator(X) :- in_target_building(X), below_target(X).
 to_elevator(X) :- in_target_building(X), above_target(X).
-switch_floor(X) :- in_elevator(X), in_target_building(X), not_on_target_floor(X).
+switch_floor(X) :-
+    in_elevator(X),
+    in_target_building(X),
+    not_on_target_floor(X).
 % in another building: down to the ground floor, out through the entrance, across
 to_elevator(X) :- not_in_target_building(X), not_on_ground_floor(X).
-to_ground_floor(X) :- in_elevator(X), not_in_target_building(X), not_on_ground_floor(X).
+to_ground_floor(X) :-
+    in_elevator(X),
+    not_in_target_building(X),
+    not_on_ground_floor(X).
 to_entrance(X) :- not_in_target_building(X), on_ground_floor(X).
 switch_building(X) :- in_entrance(X), not_in_target_building(X).

@@ -128,7 +128,7 @@ def test_a_features_function_shapes_the_observation(folder: Path) -> None:
     assert obs.tolist() == [0.0, 0.0]
     obs, *_ = env.step(2)  # east, not slippery
     assert obs.tolist() == [0.0, 1.0]
-    config = load(None, None, total_steps=512, num_envs=8)
+    config = load(None, None, total_steps=512, num_envs=8, meta="neural")  # no rules here
     run = sessions.create(folder / "file.pl", config, folder / "runs")
     sessions.train(run)
     (folder / "feats.py").unlink()  # the run keeps its own copy

@@ -296,7 +296,7 @@ def test_a_rule_file_with_nothing_to_choose_is_refused(tmp_path: Path) -> None:
 
 def test_a_logic_policy_with_no_rule_to_read_is_refused(tmp_path: Path) -> None:
     """Heads without a single rule would train a uniform policy and learn nothing."""
-    rule_file = ROOT / "rules" / "meetingroom_campus_actions.pl"
+    rule_file = ROOT / "benchmarks" / "sweeps" / "campus_actions.pl"
     with pytest.raises(sessions.SessionError, match=r"no rule to read .*`--meta neural`"):
         make(rule_file, tmp_path)
     make(rule_file, tmp_path, meta="neural").close()  # the baseline it is written for

@@ -1,6 +1,6 @@
 % The six actions of a MeetingRoom campus (4 buildings of 4 floors) as heads, with no
-% rules: the flat neural PPO baseline (`nudge train rules/meetingroom_campus4_actions.pl --meta neural`)
-% chooses among them from the raw observation. A logic policy has nothing to read here.
+% rules: the flat neural PPO baseline of campus4.toml chooses among them from the raw
+% observation (`--meta neural`). A logic policy has nothing to read here.
 
 :- env meetingroom with n_buildings = 4, n_floors = 4, max_steps = 150.
 
