@@ -3,7 +3,8 @@
 Each update: roll out `rollout_length` steps in `num_envs` environments; compute SMDP
 targets for the meta policy and GAEO advantages for the options; then `epochs` passes of
 minibatch PPO on the meta policy, every option's intra-option policy (on its own
-decisions only) and every terminator, in one optimiser with a parameter group per role.
+decisions, and under `option.relabel` on the other options' steps too) and every
+terminator, in one optimiser with a parameter group per role.
 A flat agent (meta policy over actions) acts as a hierarchy of one level that ends every
 step (`runtime.hierarchy.Flat`), so collecting has no special case; it has no options to
 learn.
