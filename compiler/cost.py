@@ -166,7 +166,7 @@ def check_budget(report: CostReport, max_memory: int, batch_size: int) -> None:
         span = cost.rule.span
         share = cost.index_bytes + batch_size * cost.activation_floats * FLOAT_BYTES
         lines.append(
-            f"  {report.source}:{span.line}:{span.column}: {' '.join(cost.rule.text.split())}  "
+            f"  {report.source}:{span.line}:{span.column}: {_one_line(cost.rule.text)}  "
             f"({cost.rows:,} row{'s' if cost.rows != 1 else ''}, {format_bytes(share)})"
         )
     lines.append(
@@ -192,9 +192,14 @@ def format_bytes(count: float) -> str:
     raise AssertionError
 
 
+def _one_line(text: str) -> str:
+    """A rule as the formatter may have spread it over lines, on one line."""
+    return " ".join(text.split())
+
+
 def render(report: CostReport, batch_size: int) -> str:
     """The cost report as fixed-width text."""
-    texts = [" ".join(c.rule.text.split()) for c in report.rules]  # one line per table row
+    texts = [_one_line(c.rule.text) for c in report.rules]
     width = min(max((len(text) for text in texts), default=10), 56)
     columns = ("line", 5), ("instances", 9), ("rows", 9), ("index", 10), ("floats/sample", 13)
     header = f"{'rule':<{width}}" + "".join(f"  {name:>{size}}" for name, size in columns)

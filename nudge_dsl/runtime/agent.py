@@ -281,10 +281,7 @@ class Agent(nn.Module):
         """Each row's own option's actor and critic: logits (B, A), values (B,)."""
         k = len(self.spec.options)
         out = self.nets.own(features, option, slice(0, 2 * k), parts=2)
-        logits = out[:, 0]
-        if self.masked:
-            logits = logits.masked_fill(~self.choice_mask[option], MASKED_LOGIT)
-        return logits, out[:, 1, 0]
+        return self._masked(out[:, 0], self.choice_mask[option]), out[:, 1, 0]
 
     def own_option_terminations(self, features: torch.Tensor, option: torch.Tensor):
         """Each row's own option's β: (B,)."""
@@ -295,9 +292,10 @@ class Agent(nn.Module):
         """(B, K) bool: which options' goals hold on raw observations; None without goals."""
         return self.goals.reached(obs) if self.goals.any else None
 
-    def _masked(self, logits: torch.Tensor) -> torch.Tensor:
-        if self.masked:  # options with fewer choices than the widest: padding never chosen
-            logits = logits.masked_fill(~self.choice_mask, MASKED_LOGIT)
+    def _masked(self, logits: torch.Tensor, mask: torch.Tensor | None = None) -> torch.Tensor:
+        """Options with fewer choices than the widest: their padding is never chosen."""
+        if self.masked:
+            logits = logits.masked_fill(~(self.choice_mask if mask is None else mask), MASKED_LOGIT)
         return logits
 
     # --- option checkpoints -----------------------------------------------------------

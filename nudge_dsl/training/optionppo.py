@@ -204,11 +204,11 @@ class OptionPPO:
         ).reshape(3, len(agent.spec.options))
         self.relabelled = self._relabelled_options()
         # every loss this agent can have, so that metrics.csv has a column for each from the start
-        has_goal = agent.option_has_goal if self.options else torch.ones(0, dtype=torch.bool)
+        learned_ends = self.options and not agent.option_has_goal.all()
         self.loss_names = (
             ["meta"]
             + (["option"] if self.options else [])
-            + (["terminator"] if not has_goal.all() else [])
+            + (["terminator"] if learned_ends else [])
             + (["relabelled"] if self.relabelled.any() else [])
         )
         self.stats = self._fresh_statistics()
