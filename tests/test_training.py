@@ -302,6 +302,20 @@ def test_a_logic_policy_with_no_rule_to_read_is_refused(tmp_path: Path) -> None:
     make(rule_file, tmp_path, meta="neural").close()  # the baseline it is written for
 
 
+def test_options_of_different_widths_are_refused_with_each_named(tmp_path: Path) -> None:
+    path = tmp_path / "widths.pl"
+    path.write_text(
+        ":- env meetingroom.\n:- type agent = [agent].\n:- valuation in_elevator(agent).\n"
+        ":- option up(agent) over [north] within 1.\n"
+        ":- option ride(agent) over [next, prev] within 5 with hidden = [64, 64].\n"
+        "up(agent) :- in_elevator(agent).\nride(agent) :- in_elevator(agent).\n",
+        encoding="utf-8",
+    )
+    message = r"widths.pl: .*\(up \[16, 16\], ride \[64, 64\]; .*`with hidden = \[...\]`"
+    with pytest.raises(sessions.SessionError, match=message):
+        make(path, tmp_path)
+
+
 @pytest.mark.parametrize("preset", [None, "fast"], ids=["default", "fast"])
 def test_a_sigkilled_run_resumes_exactly(tmp_path: Path, preset: str | None) -> None:
     """Killed after update 3 with its checkpoint at update 2, resumed to the end: the same

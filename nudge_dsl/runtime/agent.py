@@ -137,11 +137,12 @@ def describe(program: TypedProgram, meta: str, observation_size: int) -> AgentSp
                 tuple((k, float(v)) for k, v in keywords.items() if k in GOAL_KEYWORDS),
             )
         )
-    hidden = {s.hidden for s in specs}
-    if len(hidden) > 1:
+    if len({s.hidden for s in specs}) > 1:
+        sizes = ", ".join(f"{s.name} {list(s.hidden)}" for s in specs)
         raise AgentError(
-            f"{program.source.name}: all options need the same `hidden` sizes to run batched; "
-            f"found {sorted(hidden)}"
+            f"{program.source.name}: all options need the same `hidden` sizes to run batched "
+            f"({sizes}; the default is [16, 16]): give each option the same "
+            "`with hidden = [...]`"
         )
     roots = [s.name for s in specs if s.level == 0]  # the checker refuses rules for the rest
     return AgentSpec(
