@@ -44,6 +44,13 @@ def search(
     depth: Annotated[int, typer.Option(min=1, metavar="D", help="Most body literals.")] = 3,
     top: Annotated[int, typer.Option(min=1, metavar="K", help="Rules written per head.")] = 3,
     negation: Annotated[bool, typer.Option(help="Try negated literals too.")] = False,
+    keep_rules: Annotated[
+        bool,
+        typer.Option(
+            help="Keep the file's own rules of the searched heads, above the found ones "
+            "(the search runs as if they were not there)."
+        ),
+    ] = False,
     states_file: Annotated[
         Path | None,
         typer.Option(
@@ -66,7 +73,7 @@ def search(
         scored = f"{step.candidates:,} candidates scored"
         typer.echo(f"depth {step.depth}: {scored} ({step.seconds:.1f} s)")
 
-    settings = SearchSettings(beam, depth, top, negation)
+    settings = SearchSettings(beam, depth, top, negation, keep_rules)
     with user_errors():
         outcome = run_search(
             rule_file,
@@ -81,11 +88,12 @@ def search(
             progress,
         )
     result = outcome.result
+    kept = f" and the file's {result.kept} kept" if result.kept else ""
     for head in result.heads:
         best = f"best score {head.rules[0].score:.3f}" if head.rules else "no rule found"
         typer.echo(f"  {head.head.name}: {len(head.rules)} rules, {best}")
     typer.echo(
-        f"wrote {outcome.output} ({result.rule_count} rules from {result.candidates:,} "
+        f"wrote {outcome.output} ({result.rule_count} rules{kept} from {result.candidates:,} "
         f"candidates on {outcome.states:,} states in {result.seconds:.1f} s) and "
         f"{outcome.states_path}"
     )

@@ -172,3 +172,28 @@ def test_rules_follow_the_teachers_most_probable_choice(search_file) -> None:
     file = read_search_file(search_file, hesitant, True, FUNCTIONS)
     result = search(file, hesitant, SearchSettings(beam=4, depth=2, top=1, negation=True))
     assert result.heads[0].rules[0].clause.text() == "a(X) :- p(X), not q(X)."
+
+
+def test_kept_rules_are_written_once_and_the_search_ignores_them(tmp_path: Path) -> None:
+    path = tmp_path / "search.pl"
+    path.write_text(SEARCH_FILE + "b(X) :- q(X).\n")
+    teacher = synthetic_teacher()
+    file = read_search_file(path, teacher, True, FUNCTIONS)
+    settings = SearchSettings(beam=4, depth=2, top=3, negation=True)
+    found = {
+        h.head.name: [r.clause.text() for r in h.rules]
+        for h in search(file, teacher, settings).heads
+    }
+    assert "b(X) :- q(X)." in found["b"]  # what the search finds for b without the kept rule
+    keep = SearchSettings(beam=4, depth=2, top=3, negation=True, keep=True)
+    result = search(file, teacher, keep)
+    rules = {h.head.name: [r.clause.text() for r in h.rules] for h in result.heads}
+    assert "b(X) :- q(X)." not in rules["b"] and rules["b"]  # its truth equals the kept one's
+    assert (
+        rules["a"][0] == "a(X) :- p(X), not q(X)."
+    )  # searched as if `a(X) :- q(X).` were not there
+    assert result.kept == 2
+    text = write_rule_file(file, result, teacher, keep)
+    assert text.count("a(X) :- q(X).") == 1 and text.count("b(X) :- q(X).") == 1
+    assert text.index("b(X) :- q(X).") < text.index("a(X) :- p(X), not q(X).")
+    assert check_source(SourceFile("searched.pl", text), valuations=FUNCTIONS).ok

@@ -6,7 +6,10 @@ beam in one compiled program over the teacher's states (`scoring`), drops the ch
 whose new literal changes nothing on the states (always true there) or that never fire,
 keeps the B best per head, and goes on to depth D. Of all the rules found that bind
 their head, each head keeps up to K, chosen one at a time for what they add to those
-chosen before (`_best`), and the result is written as a rule file.
+chosen before (`_best`), and the result is written as a rule file. With `keep`, the
+search file's own rules of the searched heads are written too, before the found ones; the
+search runs as if they were not there, and leaves out a found rule whose truth equals one
+of them on every state.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from nudge_dsl.source import SourceFile
 
 from .refinement import (
     Clause,
+    Literal,
     Vocabulary,
     as_written,
     canonical,
@@ -52,6 +56,7 @@ class SearchSettings:
     depth: int = 3
     top: int = 3
     negation: bool = False
+    keep: bool = False  # write the search file's own rules of the searched heads too
 
 
 @dataclass(frozen=True)
@@ -93,6 +98,7 @@ class SearchResult:
     candidates: int  # scored in all
     seconds: float
     depths: tuple[DepthProgress, ...] = field(default=())
+    kept: int = 0  # the search file's own rules of the heads, written too (`keep`)
 
     @property
     def rule_count(self) -> int:
@@ -109,6 +115,8 @@ class SearchFile:
     vocabulary: Vocabulary
     background: str
     valuations: Mapping | None = None
+    given: Mapping[str, tuple[tuple[Literal, ...], ...]] = field(default_factory=dict)
+    with_given: str = ""  # the background with the searched heads' own rules in place
 
 
 def read_search_file(
@@ -132,7 +140,18 @@ def read_search_file(
     if not vocabulary.predicates:
         raise SearchInputError(f"{path}: no valuation or derived predicate for a rule body")
     background = _without_rules_of(source, result.program, searched)
-    return SearchFile(program, heads, vocabulary, background, valuations)
+    given = {
+        h: tuple(_body(r) for r in result.program.rules if r.head.predicate == h) for h in searched
+    }
+    with_given = _without_rules_of(source, result.program, set())
+    return SearchFile(program, heads, vocabulary, background, valuations, given, with_given)
+
+
+def _body(rule: ast.Rule) -> tuple[Literal, ...]:
+    return tuple(
+        Literal(lit.atom.predicate, tuple(a.name for a in lit.atom.args), lit.negated)
+        for lit in rule.body
+    )
 
 
 def _heads(path: Path, parsed: ast.Program, program: TypedProgram, teacher: TeacherStates):
@@ -240,13 +259,31 @@ def search(
             on_depth(step)
         if not any(beams.values()):
             break
+    if settings.keep:
+        pool = _without_given(pool, file, scorer)
     results = []
     for h in file.heads:
         ordered = sorted(pool[h.name], key=lambda e: (-e[0].score, e[0].depth))
         rules, together = _best(ordered, wanted[h.name], settings.top)
         results.append(HeadResult(h, float(wanted[h.name].mean()), rules, together))
     results = tuple(results)
-    return SearchResult(results, scored, time.perf_counter() - started, tuple(progress))
+    kept = sum(len(file.given[h.name]) for h in file.heads) if settings.keep else 0
+    return SearchResult(results, scored, time.perf_counter() - started, tuple(progress), kept)
+
+
+def _without_given(pool, file: SearchFile, scorer: CandidateScorer):
+    """The pool less the rules whose truth equals a given rule's of their head on every state."""
+    bodies = [body for h in file.heads for body in file.given[h.name] if body]
+    rows, kept = iter(scorer.truth(bodies, [{}] * len(bodies))), {}
+    everywhere = torch.ones(len(scorer.observations), dtype=torch.float64)  # a given fact
+    for h in file.heads:
+        given = [next(rows) if body else everywhere for body in file.given[h.name]]
+        kept[h.name] = [
+            (found, row)
+            for found, row in pool[h.name]
+            if all((row - g).abs().amax() > UNCHANGED for g in given)
+        ]
+    return kept
 
 
 def _single_constants(clause: Clause, head_types, vocabulary: Vocabulary) -> dict[str, str]:
@@ -295,6 +332,8 @@ def write_rule_file(
         f"{settings.depth}, top {settings.top} per head{negation}.",
         "% Each rule's score is its soft F1 against the teacher's choice of its head.",
     ]
+    if settings.keep:
+        lines.append("% The search file's own rules of these heads are kept, above the found ones.")
     for head in result.heads:
         lines.append("")
         lines.append(
@@ -310,8 +349,9 @@ def write_rule_file(
                 f"coverage {found.coverage:.3f}, fires on {found.support:.1%}"
             )
             lines.append(found.clause.text())
-    header = 4
-    text = "\n".join(lines[:header]) + "\n\n" + file.background.rstrip("\n") + "\n"
+    header = 5 if settings.keep else 4
+    background = file.with_given if settings.keep else file.background
+    text = "\n".join(lines[:header]) + "\n\n" + background.rstrip("\n") + "\n"
     text += "\n".join(lines[header:]) + "\n"
     formatted = format_text(text)
     if formatted is None:
