@@ -88,13 +88,18 @@ def search(
             progress,
         )
     result = outcome.result
-    kept = f" and the file's {result.kept} kept" if result.kept else ""
+    kept = f", beside the file's {result.given} kept" if result.kept and result.given else ""
     for head in result.heads:
         best = f"best score {head.rules[0].score:.3f}" if head.rules else "no rule found"
         typer.echo(f"  {head.head.name}: {len(head.rules)} rules, {best}")
     typer.echo(
-        f"wrote {outcome.output} ({result.rule_count} rules{kept} from {result.candidates:,} "
-        f"candidates on {outcome.states:,} states in {result.seconds:.1f} s) and "
+        f"wrote {outcome.output} ({result.rule_count} rules from {result.candidates:,} "
+        f"candidates on {outcome.states:,} states in {result.seconds:.1f} s{kept}) and "
         f"{outcome.states_path}"
     )
+    if result.given and not result.kept:
+        typer.echo(
+            f"note: the file's {result.given} rules of the searched heads are left out; "
+            "--keep-rules keeps them"
+        )
     typer.echo(f"next: nudge train {outcome.output}")

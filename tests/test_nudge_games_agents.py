@@ -12,7 +12,7 @@ from nudge_dsl.training import session as sessions
 from nudge_dsl.training.config import load
 
 ROOT = Path(__file__).resolve().parent.parent
-# the fast preset's schedule at a tenth of its envs, with NUDGE's γ (as results.md trains)
+# the fast preset's schedule at an eighth of its envs, with NUDGE's γ (as results.md trains)
 SCHEDULE = {
     "num_envs": 32,
     "steps_per_update": 256,

@@ -180,20 +180,27 @@ def test_kept_rules_are_written_once_and_the_search_ignores_them(tmp_path: Path)
     teacher = synthetic_teacher()
     file = read_search_file(path, teacher, True, FUNCTIONS)
     settings = SearchSettings(beam=4, depth=2, top=3, negation=True)
-    found = {
-        h.head.name: [r.clause.text() for r in h.rules]
-        for h in search(file, teacher, settings).heads
-    }
+
+    def texts(result) -> dict[str, list[str]]:
+        return {h.head.name: [r.clause.text() for r in h.rules] for h in result.heads}
+
+    found = texts(search(file, teacher, settings))
     assert "b(X) :- q(X)." in found["b"]  # what the search finds for b without the kept rule
     keep = SearchSettings(beam=4, depth=2, top=3, negation=True, keep=True)
     result = search(file, teacher, keep)
-    rules = {h.head.name: [r.clause.text() for r in h.rules] for h in result.heads}
-    assert "b(X) :- q(X)." not in rules["b"] and rules["b"]  # its truth equals the kept one's
-    assert (
-        rules["a"][0] == "a(X) :- p(X), not q(X)."
-    )  # searched as if `a(X) :- q(X).` were not there
-    assert result.kept == 2
+    # the same choice as without, less the rule whose truth equals the kept one
+    assert texts(result) == {
+        "a": found["a"],
+        "b": [rule for rule in found["b"] if rule != "b(X) :- q(X)."],
+    }
+    assert result.given == 2 and result.kept
     text = write_rule_file(file, result, teacher, keep)
+    assert "% The search file's own rules of these heads are kept, above the found ones.\n" in text
     assert text.count("a(X) :- q(X).") == 1 and text.count("b(X) :- q(X).") == 1
     assert text.index("b(X) :- q(X).") < text.index("a(X) :- p(X), not q(X).")
     assert check_source(SourceFile("searched.pl", text), valuations=FUNCTIONS).ok
+    from nudge_dsl.formatter import format_text
+
+    assert format_text(text) == text
+    plain = write_rule_file(file, search(file, teacher, settings), teacher, settings)
+    assert "kept" not in plain and "a(X) :- q(X)." not in plain

@@ -21,6 +21,7 @@ from .networks import OptionMLPs, RunningNorm, mlp
 from .policies import LogicPolicy, NeuralPolicy
 
 MASKED_LOGIT = -1e9  # finite, so p·log p stays 0 for a padded choice
+DEFAULT_HIDDEN = (16, 16)  # an option's hidden layers where the rule file sets none
 
 
 def sample(log_probs: torch.Tensor) -> torch.Tensor:
@@ -126,7 +127,7 @@ def describe(program: TypedProgram, meta: str, observation_size: int) -> AgentSp
         specs.append(
             OptionSpec(
                 name,
-                tuple(keywords.get("hidden", (16, 16))),
+                tuple(keywords.get("hidden", DEFAULT_HIDDEN)),
                 () if inner else tuple(env.actions.index(a) for a in over[name]),
                 checkpoint,
                 parts,
@@ -141,7 +142,7 @@ def describe(program: TypedProgram, meta: str, observation_size: int) -> AgentSp
         sizes = ", ".join(f"{s.name} {list(s.hidden)}" for s in specs)
         raise AgentError(
             f"{program.source.name}: all options need the same `hidden` sizes to run batched "
-            f"({sizes}; the default is [16, 16]): give each option the same "
+            f"({sizes}; the default is {list(DEFAULT_HIDDEN)}): give each option the same "
             "`with hidden = [...]`"
         )
     roots = [s.name for s in specs if s.level == 0]  # the checker refuses rules for the rest

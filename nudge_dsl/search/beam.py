@@ -98,7 +98,8 @@ class SearchResult:
     candidates: int  # scored in all
     seconds: float
     depths: tuple[DepthProgress, ...] = field(default=())
-    kept: int = 0  # the search file's own rules of the heads, written too (`keep`)
+    given: int = 0  # the search file's own rules of the searched heads
+    kept: bool = False  # written too, above the found ones (`keep`)
 
     @property
     def rule_count(self) -> int:
@@ -259,31 +260,33 @@ def search(
             on_depth(step)
         if not any(beams.values()):
             break
-    if settings.keep:
-        pool = _without_given(pool, file, scorer)
+    given = _given_truths(file, scorer) if settings.keep else {h.name: [] for h in file.heads}
     results = []
     for h in file.heads:
         ordered = sorted(pool[h.name], key=lambda e: (-e[0].score, e[0].depth))
         rules, together = _best(ordered, wanted[h.name], settings.top)
-        results.append(HeadResult(h, float(wanted[h.name].mean()), rules, together))
+        truth = {id(found): row for found, row in ordered}
+        new = tuple(r for r in rules if all(_differ(truth[id(r)], g) for g in given[h.name]))
+        results.append(HeadResult(h, float(wanted[h.name].mean()), new, together))
     results = tuple(results)
-    kept = sum(len(file.given[h.name]) for h in file.heads) if settings.keep else 0
-    return SearchResult(results, scored, time.perf_counter() - started, tuple(progress), kept)
+    count = sum(len(file.given[h.name]) for h in file.heads)
+    elapsed = time.perf_counter() - started
+    return SearchResult(results, scored, elapsed, tuple(progress), count, settings.keep)
 
 
-def _without_given(pool, file: SearchFile, scorer: CandidateScorer):
-    """The pool less the rules whose truth equals a given rule's of their head on every state."""
+def _given_truths(file: SearchFile, scorer: CandidateScorer) -> dict[str, list[torch.Tensor]]:
+    """Each head's given rules' truths on the states (a fact holds everywhere)."""
     bodies = [body for h in file.heads for body in file.given[h.name] if body]
-    rows, kept = iter(scorer.truth(bodies, [{}] * len(bodies))), {}
-    everywhere = torch.ones(len(scorer.observations), dtype=torch.float64)  # a given fact
-    for h in file.heads:
-        given = [next(rows) if body else everywhere for body in file.given[h.name]]
-        kept[h.name] = [
-            (found, row)
-            for found, row in pool[h.name]
-            if all((row - g).abs().amax() > UNCHANGED for g in given)
-        ]
-    return kept
+    rows = iter(scorer.truth(bodies, [{}] * len(bodies)))
+    everywhere = torch.ones(len(scorer.observations), dtype=torch.float64)
+    return {
+        h.name: [next(rows) if body else everywhere for body in file.given[h.name]]
+        for h in file.heads
+    }
+
+
+def _differ(truth: torch.Tensor, given: torch.Tensor) -> bool:
+    return bool((truth - given).abs().amax() > UNCHANGED)
 
 
 def _single_constants(clause: Clause, head_types, vocabulary: Vocabulary) -> dict[str, str]:
@@ -321,8 +324,8 @@ def _best(
 def write_rule_file(
     file: SearchFile, result: SearchResult, teacher: TeacherStates, settings: SearchSettings
 ) -> str:
-    """The searched program: a header, the search file less its opening comments and its
-    heads' rules, then the found rules."""
+    """The searched program: a header, the search file less its opening comments and
+    (unless they are kept) its heads' rules, then the found rules."""
     count = len(teacher.observations)
     negation = ", with negation" if settings.negation else ""
     lines = [
@@ -332,25 +335,28 @@ def write_rule_file(
         f"{settings.depth}, top {settings.top} per head{negation}.",
         "% Each rule's score is its soft F1 against the teacher's choice of its head.",
     ]
-    if settings.keep:
+    keeping = settings.keep and result.given > 0
+    if keeping:
         lines.append("% The search file's own rules of these heads are kept, above the found ones.")
+    together = "the search's rules, with any equal to a kept one," if keeping else "these rules"
     for head in result.heads:
         lines.append("")
         lines.append(
             f"% {head.head.name} ({head.head.choice}): the teacher's choice on "
-            f"{head.teacher_share:.1%} of the states; these rules together score "
+            f"{head.teacher_share:.1%} of the states; {together} together score "
             f"{head.together:.3f}"
         )
         if not head.rules:
-            lines.append("% no rule found that fires and binds the head")
+            beside = " beside the kept ones" if keeping and file.given[head.head.name] else ""
+            lines.append(f"% no rule found{beside} that fires and binds the head")
         for found in head.rules:
             lines.append(
                 f"% score {found.score:.3f}, precision {found.precision:.3f}, "
                 f"coverage {found.coverage:.3f}, fires on {found.support:.1%}"
             )
             lines.append(found.clause.text())
-    header = 5 if settings.keep else 4
-    background = file.with_given if settings.keep else file.background
+    header = 5 if keeping else 4
+    background = file.with_given if keeping else file.background
     text = "\n".join(lines[:header]) + "\n\n" + background.rstrip("\n") + "\n"
     text += "\n".join(lines[header:]) + "\n"
     formatted = format_text(text)
