@@ -96,6 +96,22 @@ def test_saved_states_give_the_same_search(flat_neural_run, tmp_path) -> None:
     assert first.read_text() == second.read_text()
 
 
+def test_kept_rules_are_said_and_written_or_left_out_with_a_note(flat_neural_run, tmp_path):
+    given = ROOT / "rules" / "search" / "meetingroom_free_moves.pl"
+    common = ["--teacher", flat_neural_run, "--states", 300, "--depth", 2]
+    kept, left = tmp_path / "kept.pl", tmp_path / "left.pl"
+    result = search(given, *common, "-o", kept, "--keep-rules")
+    assert result.exit_code == 0, result.output
+    assert "beside the file's 4 kept)" in result.output and "note:" not in result.output
+    assert kept.read_text().count("north(X) :- north_free(X).") == 1
+    assert check_source(SourceFile(str(kept), kept.read_text())).ok
+    result = search(given, *common, "-o", left, "--states-file", tmp_path / "kept.states.pt")
+    assert result.exit_code == 0, result.output
+    note = "note: the file's 4 rules of the searched heads are left out; --keep-rules keeps them"
+    assert note in result.output
+    assert "north(X) :- north_free(X)." not in left.read_text()
+
+
 def test_option_heads_search_against_a_teacher_over_the_options(trained_run, tmp_path) -> None:
     out = tmp_path / "options.pl"
     result = search(
