@@ -338,6 +338,7 @@ def write_rule_file(
     keeping = settings.keep and result.given > 0
     if keeping:
         lines.append("% The search file's own rules of these heads are kept, above the found ones.")
+    header = len(lines)
     together = "the search's rules, with any equal to a kept one," if keeping else "these rules"
     for head in result.heads:
         lines.append("")
@@ -355,7 +356,6 @@ def write_rule_file(
                 f"coverage {found.coverage:.3f}, fires on {found.support:.1%}"
             )
             lines.append(found.clause.text())
-    header = 5 if keeping else 4
     background = file.with_given if keeping else file.background
     text = "\n".join(lines[:header]) + "\n\n" + background.rstrip("\n") + "\n"
     text += "\n".join(lines[header:]) + "\n"
